@@ -1,0 +1,59 @@
+#pragma once
+//! \file nearest.h
+//! The baseline: rigid alignment (normalise, 24 proper PCA rotations, ICP, symmetric chamfer)
+//! and nearest-surface-point label transfer.
+
+#include "segtransfer/core/mesh.h"
+#include "segtransfer/core/progress.h"
+#include "segtransfer/core/report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+namespace segtransfer {
+
+struct AlignOptions {
+    int samples = 2000;          //!< area-uniform surface samples per mesh for ICP and chamfer
+    int icp_iterations = 30;     //!< ICP iterations per candidate rotation (bound)
+    double icp_tolerance = 1e-6; //!< stop ICP when the RMS change (in normalised units) is below
+    int seed = 1;                //!< sampling seed (results are deterministic)
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AlignOptions, samples, icp_iterations,
+                                                icp_tolerance, seed)
+
+//! x_source = scale * rotation * x_target + translation.
+struct RigidAlignment {
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    double scale = 1.0;
+    double chamfer = 0.0;    //!< symmetric chamfer distance after alignment, normalised units
+    int rotation_index = 0;  //!< which of the 24 PCA rotations won
+};
+
+//! A source prepared once for many targets (normalisation, samples, kd-tree, closest-point
+//! structure). Thread-safe for concurrent queries once built.
+class NearestSource {
+public:
+    NearestSource(const Mesh& source, const std::vector<int>& triangle_labels,
+                  const AlignOptions& options);
+    ~NearestSource();
+    NearestSource(const NearestSource&) = delete;
+    NearestSource& operator=(const NearestSource&) = delete;
+
+    //! Aligns target to the source.
+    RigidAlignment align(const Mesh& target, const Progress& progress, Report& report) const;
+    //! Per-target-triangle labels: each target triangle takes the label of the source triangle
+    //! whose surface is closest to its (aligned) centroid.
+    std::vector<int> transfer(const Mesh& target, const RigidAlignment& alignment,
+                              const Progress& progress, Report& report) const;
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace segtransfer

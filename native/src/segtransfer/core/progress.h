@@ -1,0 +1,42 @@
+#pragma once
+//! \file progress.h
+//! Progress reporting and cooperative cancellation for long stages.
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace segtransfer {
+
+//! Shared flag a caller sets to ask running work to stop. Thread-safe.
+class CancelToken {
+public:
+    void cancel() { cancelled_.store(true); }
+    bool cancelled() const { return cancelled_.load(); }
+
+private:
+    std::atomic<bool> cancelled_{false};
+};
+
+//! Callback signature: fraction of the whole job done in [0, 1] and a short stage text.
+using ProgressCallback = std::function<void(double fraction, const std::string& what)>;
+
+//! Passed down the stages. `check()` throws CancelledError when cancellation was requested;
+//! stages call it often (at least every few milliseconds of work).
+class Progress {
+public:
+    Progress() = default;
+    Progress(ProgressCallback callback, std::shared_ptr<CancelToken> cancel)
+        : callback_(std::move(callback)), cancel_(std::move(cancel)) {}
+
+    void report(double fraction, const std::string& what) const;
+    void check() const;
+    bool cancelled() const { return cancel_ && cancel_->cancelled(); }
+
+private:
+    ProgressCallback callback_;
+    std::shared_ptr<CancelToken> cancel_;
+};
+
+}  // namespace segtransfer

@@ -1,0 +1,34 @@
+# One GoogleTest executable per stage folder (tests/<stage>/*_test.cpp), discovered by ctest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB fixture_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/*.cpp)
+list(FILTER fixture_sources EXCLUDE REGEX ".*_main\\.cpp$")
+add_library(segtransfer_fixtures STATIC ${fixture_sources})
+target_include_directories(segtransfer_fixtures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(segtransfer_fixtures PRIVATE ${SEGTRANSFER_WARNINGS})
+target_link_libraries(segtransfer_fixtures PUBLIC segtransfer_all PRIVATE OpenVDB::openvdb TBB::tbb)
+
+# The shape generator as a program (demo example meshes, benchmark fixtures).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/shapes_main.cpp)
+  add_executable(segtransfer_shapes fixtures/shapes_main.cpp)
+  target_link_libraries(segtransfer_shapes PRIVATE segtransfer_fixtures CLI11::CLI11)
+  set_target_properties(segtransfer_shapes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()
+
+set(SEGTRANSFER_PSB_DIR "${CMAKE_SOURCE_DIR}/../shared/psb" CACHE PATH "Benchmark archives")
+file(GLOB stage_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${stage_dirs})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(stage ${dir} NAME)
+    file(GLOB test_sources CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+    if(test_sources)
+      add_executable(test_${stage} ${test_sources})
+      target_compile_options(test_${stage} PRIVATE ${SEGTRANSFER_WARNINGS})
+      target_link_libraries(test_${stage} PRIVATE segtransfer_fixtures GTest::gtest_main)
+      target_compile_definitions(test_${stage} PRIVATE
+        SEGTRANSFER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SEGTRANSFER_BINARY_DIR="${CMAKE_BINARY_DIR}")
+      gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
+    endif()
+  endif()
+endforeach()
