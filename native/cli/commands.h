@@ -11,5 +11,6 @@ namespace segtransfer::cli {
 void add_transfer_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
+void add_options_command(CLI::App& app);
 
 }  // namespace segtransfer::cli

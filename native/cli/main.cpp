@@ -13,8 +13,11 @@ int main(int argc, char** argv) {
     segtransfer::cli::add_transfer_command(app);
     segtransfer::cli::add_eval_command(app);
     segtransfer::cli::add_bench_command(app);
+    segtransfer::cli::add_options_command(app);
     try {
         app.parse(argc, argv);
+    } catch (const CLI::RuntimeError& e) {  // a verb finished with a failure it already reported
+        return e.get_exit_code();
     } catch (const CLI::ParseError& e) {
         return app.exit(e);
     } catch (const segtransfer::InputError& e) {

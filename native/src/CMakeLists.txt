@@ -25,6 +25,9 @@ segtransfer_stage(correspond DEPS segtransfer_skeleton)
 segtransfer_stage(transfer DEPS segtransfer_correspond segtransfer_align segtransfer_eval
                   PRIVATE_DEPS TBB::tbb embree Boost::graph)
 
+target_compile_definitions(segtransfer_transfer PRIVATE
+  SEGTRANSFER_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")
+
 # Everything, for the CLI, the Python module and the tests.
 add_library(segtransfer_all INTERFACE)
 target_link_libraries(segtransfer_all INTERFACE segtransfer_transfer)

@@ -1,0 +1,294 @@
+// `segtransfer bench`: the benchmark over the unpacked Princeton Segmentation Benchmark.
+// Per category: source = lowest model id (its labels/ file), targets = the other models;
+// label accuracy against labels/, Chen et al. 2009 metrics against the humans in seg/, and the
+// same metrics of the benchmark's own labels as the reference a perfect transfer would score.
+
+#include "commands.h"
+#include "common.h"
+
+#include "segtransfer/core/errors.h"
+#include "segtransfer/eval/metrics.h"
+#include "segtransfer/mesh/io.h"
+
+#include <tbb/parallel_for.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+
+namespace segtransfer::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BenchArgs {
+    std::string psb;
+    std::vector<std::string> categories;
+    std::string out;
+    std::string json_out;
+    int limit = 0;
+    OptionArgs options;
+};
+
+struct Model {
+    int id = 0;
+    Mesh mesh;
+    Labels labels;
+    std::vector<std::vector<int>> humans;  // per triangle
+};
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double mean(const std::vector<double>& v) {
+    if (v.empty()) return 0.0;
+    double s = 0;
+    for (double x : v) s += x;
+    return s / static_cast<double>(v.size());
+}
+
+std::vector<int> category_ids(const fs::path& psb, const std::string& category) {
+    std::vector<int> ids;
+    const fs::path dir = psb / "labels" / category;
+    if (!fs::is_directory(dir))
+        throw InputError(dir.string() + ": no such category folder (is --psb the unpacked benchmark?)");
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        const auto us = name.find("_labels.txt");
+        if (us == std::string::npos) continue;
+        try {
+            ids.push_back(std::stoi(name.substr(0, us)));
+        } catch (const std::exception&) {
+        }
+    }
+    std::sort(ids.begin(), ids.end());
+    return ids;
+}
+
+Model load_model(const fs::path& psb, const std::string& category, int id,
+                 const IntakeOptions& intake) {
+    Model m;
+    m.id = id;
+    Report r;
+    m.mesh = load_mesh((psb / "off" / (std::to_string(id) + ".off")).string(), intake, r);
+    m.labels = read_labels_txt(
+        (psb / "labels" / category / (std::to_string(id) + "_labels.txt")).string(),
+        m.mesh.polygon_count);
+    const fs::path seg_dir = psb / "seg" / std::to_string(id);
+    std::vector<fs::path> files;
+    if (fs::is_directory(seg_dir))
+        for (const auto& e : fs::directory_iterator(seg_dir))
+            if (e.path().extension() == ".seg") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+        const Labels seg = read_seg(f.string(), m.mesh.polygon_count);
+        m.humans.push_back(triangle_labels_from_polygons(m.mesh, seg.ids));
+    }
+    return m;
+}
+
+struct Row {
+    std::string category;
+    int pairs = 0;
+    int failed = 0;
+    double acc_mean = 0, acc_min = 0;
+    PartitionMetrics metrics, reference;
+    double seconds_median = 0;
+    std::map<std::string, double> stage_median;
+};
+
+void add(PartitionMetrics& a, const PartitionMetrics& b, double w) {
+    a.cd += w * b.cd;
+    a.hd += w * b.hd;
+    a.rm += w * b.rm;
+    a.rf += w * b.rf;
+    a.ri += w * b.ri;
+    a.gce += w * b.gce;
+    a.lce += w * b.lce;
+}
+
+std::string fmt(double v, int precision = 3) {
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(precision) << v;
+    return s.str();
+}
+
+int run_bench(const BenchArgs& args) {
+    const TransferOptions options = args.options.resolve();
+    const fs::path psb(args.psb);
+    std::vector<std::string> categories = args.categories;
+    if (categories.empty()) {
+        if (!fs::is_directory(psb / "labels"))
+            throw InputError(args.psb + ": no labels/ folder (unpack ../shared/psb/*.tar.xz here)");
+        for (const auto& e : fs::directory_iterator(psb / "labels"))
+            if (e.is_directory()) categories.push_back(e.path().filename().string());
+        std::sort(categories.begin(), categories.end());
+    }
+    const bool tty = isatty(fileno(stderr));
+    std::vector<Row> rows;
+    nlohmann::json pairs_json = nlohmann::json::array();
+    int total_pairs = 0;
+    for (const auto& category : categories) {
+        auto ids = category_ids(psb, category);
+        if (ids.size() < 2) throw InputError(category + ": fewer than two labelled models");
+        if (args.limit > 0 && static_cast<int>(ids.size()) > args.limit + 1) ids.resize(args.limit + 1);
+        std::vector<Model> models(ids.size());
+        tbb::parallel_for(size_t(0), ids.size(), [&](size_t i) {
+            models[i] = load_model(psb, category, ids[i], options.intake);
+        });
+        const Model& source = models[0];
+        std::vector<const Mesh*> targets;
+        for (size_t i = 1; i < models.size(); ++i) targets.push_back(&models[i].mesh);
+
+        auto cancel = std::make_shared<CancelToken>();
+        const std::string prefix = category;
+        Progress progress(
+            tty ? ProgressCallback([prefix](double f, const std::string& what) {
+                std::fprintf(stderr, "\r\033[K%s %3.0f%% %s", prefix.c_str(), 100 * f, what.c_str());
+                std::fflush(stderr);
+            })
+                : ProgressCallback(),
+            cancel);
+        Report report;
+        const auto results = transfer_labels(source.mesh, source.labels, targets, options, progress, report);
+        if (tty) std::fprintf(stderr, "\r\033[K");
+
+        Row row;
+        row.category = category;
+        std::vector<double> acc, secs;
+        std::map<std::string, std::vector<double>> stage_secs;
+        std::vector<PartitionMetrics> metrics(results.size()), reference(results.size());
+        tbb::parallel_for(size_t(0), results.size(), [&](size_t i) {
+            const Model& t = models[i + 1];
+            if (t.humans.empty()) return;
+            if (results[i].ok) {
+                const auto tri = triangle_labels_from_polygons(t.mesh, results[i].labels);
+                metrics[i] = evaluate_partition_mean(t.mesh, tri, t.humans);
+            }
+            reference[i] = evaluate_partition_mean(
+                t.mesh, triangle_labels_from_polygons(t.mesh, t.labels.ids), t.humans);
+        });
+        for (size_t i = 0; i < results.size(); ++i) {
+            const auto& r = results[i];
+            const Model& t = models[i + 1];
+            nlohmann::json pj = {{"category", category}, {"source", source.id}, {"target", t.id},
+                                 {"ok", r.ok}};
+            if (!r.ok) {
+                ++row.failed;
+                pj["error"] = r.error;
+                pairs_json.push_back(pj);
+                continue;
+            }
+            const double a = label_accuracy(t.mesh, Labels{r.labels, source.labels.names}, t.labels);
+            acc.push_back(a);
+            secs.push_back(r.seconds);
+            for (const auto& [stage, s] : r.report.seconds()) stage_secs[stage].push_back(s);
+            add(row.metrics, metrics[i], 1.0);
+            pj["label_accuracy"] = a;
+            pj["seconds"] = r.seconds;
+            pj["CD"] = metrics[i].cd;
+            pj["RI"] = metrics[i].ri;
+            pairs_json.push_back(pj);
+        }
+        for (size_t i = 0; i < results.size(); ++i) add(row.reference, reference[i], 1.0);
+        row.pairs = static_cast<int>(results.size());
+        const int ok = row.pairs - row.failed;
+        PartitionMetrics m{};
+        add(m, row.metrics, ok > 0 ? 1.0 / ok : 0.0);
+        row.metrics = m;
+        PartitionMetrics ref{};
+        add(ref, row.reference, 1.0 / std::max(1, row.pairs));
+        row.reference = ref;
+        row.acc_mean = mean(acc);
+        row.acc_min = acc.empty() ? 0.0 : *std::min_element(acc.begin(), acc.end());
+        row.seconds_median = median(secs);
+        for (const auto& [stage, v] : stage_secs) row.stage_median[stage] = median(v);
+        total_pairs += row.pairs;
+        std::fprintf(stderr, "%-10s %2d pairs  accuracy %.3f (min %.3f)  %.3f s/pair%s\n",
+                     category.c_str(), row.pairs, row.acc_mean, row.acc_min, row.seconds_median,
+                     row.failed ? ("  " + std::to_string(row.failed) + " FAILED").c_str() : "");
+        rows.push_back(std::move(row));
+    }
+
+    // Table: one line per category, its reference line, then the means.
+    std::set<std::string> stages;
+    for (const auto& r : rows)
+        for (const auto& [s, v] : r.stage_median) stages.insert(s);
+    std::ostringstream tsv;
+    tsv << "category\trow\tpairs\tfailed\tacc_mean\tacc_min\tCD\tHD\tRm\tRf\tRI\tGCE\tLCE\tsec_pair";
+    for (const auto& s : stages) tsv << "\tsec_" << s;
+    tsv << "\n";
+    auto line = [&](const std::string& cat, const std::string& kind, int pairs, int failed,
+                    double am, double amin, const PartitionMetrics& m, double sec,
+                    const std::map<std::string, double>* st) {
+        tsv << cat << "\t" << kind << "\t" << pairs << "\t" << failed << "\t"
+            << (kind == "reference" ? "" : fmt(am)) << "\t" << (kind == "reference" ? "" : fmt(amin))
+            << "\t" << fmt(m.cd) << "\t" << fmt(m.hd) << "\t" << fmt(m.rm) << "\t" << fmt(m.rf)
+            << "\t" << fmt(m.ri) << "\t" << fmt(m.gce) << "\t" << fmt(m.lce) << "\t"
+            << (kind == "reference" ? "" : fmt(sec, 4));
+        for (const auto& s : stages) {
+            tsv << "\t";
+            if (st && st->count(s)) tsv << fmt(st->at(s), 4);
+        }
+        tsv << "\n";
+    };
+    PartitionMetrics mean_m{}, mean_ref{};
+    double mean_acc = 0, mean_min = 0, mean_sec = 0;
+    for (const auto& r : rows) {
+        line(r.category, options.method, r.pairs, r.failed, r.acc_mean, r.acc_min, r.metrics,
+             r.seconds_median, &r.stage_median);
+        line(r.category, "reference", r.pairs, 0, 0, 0, r.reference, 0, nullptr);
+        const double w = 1.0 / static_cast<double>(rows.size());
+        add(mean_m, r.metrics, w);
+        add(mean_ref, r.reference, w);
+        mean_acc += w * r.acc_mean;
+        mean_min += w * r.acc_min;
+        mean_sec += w * r.seconds_median;
+    }
+    if (!rows.empty()) {
+        line("MEAN", options.method, total_pairs, 0, mean_acc, mean_min, mean_m, mean_sec, nullptr);
+        line("MEAN", "reference", total_pairs, 0, 0, 0, mean_ref, 0, nullptr);
+    }
+    std::cout << tsv.str();
+    if (!args.out.empty()) write_text_file_atomic(args.out, tsv.str());
+    if (!args.json_out.empty()) {
+        nlohmann::json j = {{"method", options.method}, {"options", options_to_json(options)},
+                            {"pairs", pairs_json}};
+        write_text_file_atomic(args.json_out, j.dump(1) + "\n");
+    }
+    return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+    auto args = std::make_shared<BenchArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "bench", "Run the transfer benchmark over the unpacked Princeton Segmentation Benchmark");
+    cmd->add_option("--psb", args->psb, "The unpacked benchmark folder (off/, seg/, labels/)")
+        ->required();
+    cmd->add_option("--categories", args->categories, "Categories to run (default: all)");
+    cmd->add_option("--out", args->out, "Also write the table here (TSV)");
+    cmd->add_option("--json", args->json_out, "Write per-pair results here (JSON)");
+    cmd->add_option("--limit", args->limit, "At most this many targets per category (0 = all)");
+    args->options.add_to(*cmd);
+    cmd->callback([args] {
+        const int code = run_bench(*args);
+        if (code != 0) throw CLI::RuntimeError(code);
+    });
+}
+
+}  // namespace segtransfer::cli

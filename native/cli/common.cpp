@@ -1,0 +1,76 @@
+#include "common.h"
+
+#include "segtransfer/core/errors.h"
+#include "segtransfer/mesh/io.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+
+namespace segtransfer::cli {
+
+Mesh load_mesh(const std::string& path, const IntakeOptions& options, Report& report) {
+    const PolygonSoup soup = read_mesh_file(path);
+    try {
+        return intake_polygons(soup, options, report);
+    } catch (const InputError& e) {
+        throw InputError(path + ": " + e.what());
+    }
+}
+
+TransferOptions resolve_options(const std::string& preset, const std::vector<std::string>& sets,
+                                const std::string& method, int jobs) {
+    nlohmann::json j = preset.empty() ? nlohmann::json::object() : load_preset(preset);
+    for (const auto& s : sets) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw InputError("--set '" + s + "': expected KEY=VALUE (e.g. align.samples=4000)");
+        const std::string key = s.substr(0, eq);
+        const std::string text = s.substr(eq + 1);
+        nlohmann::json value;
+        try {
+            value = nlohmann::json::parse(text);
+        } catch (const nlohmann::json::parse_error&) {
+            value = text;
+        }
+        const auto dot = key.find('.');
+        if (dot == std::string::npos) {
+            j[key] = value;
+        } else {
+            j[key.substr(0, dot)][key.substr(dot + 1)] = value;
+        }
+    }
+    if (!method.empty()) j["method"] = method;
+    if (jobs >= 0) j["jobs"] = jobs;
+    return options_from_json(j);
+}
+
+void OptionArgs::add_to(CLI::App& cmd) {
+    std::string methods;
+    for (const auto& m : transfer_methods()) methods += (methods.empty() ? "" : "|") + m;
+    cmd.add_option("--method", method, "Transfer method: " + methods + " (default: the preset's)");
+    cmd.add_option("--preset", preset,
+                   "Preset name (presets/<name>.json) or a JSON file; keys = option names");
+    cmd.add_option("--set", sets, "Override one option, e.g. --set align.samples=4000 (repeatable)");
+    cmd.add_option("--jobs", jobs, "Targets processed at once (0 = one per core)");
+}
+
+ProgressCallback terminal_progress(const std::string& prefix) {
+    if (!isatty(fileno(stderr))) return {};
+    auto mutex = std::make_shared<std::mutex>();
+    return [prefix, mutex](double fraction, const std::string& what) {
+        std::lock_guard<std::mutex> lock(*mutex);
+        std::fprintf(stderr, "\r\033[K%s %3.0f%% %s", prefix.c_str(), 100.0 * fraction,
+                     what.c_str());
+        if (fraction >= 1.0) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    };
+}
+
+std::string file_stem(const std::string& path) {
+    return std::filesystem::path(path).stem().string();
+}
+
+}  // namespace segtransfer::cli

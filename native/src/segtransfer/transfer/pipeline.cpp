@@ -1,0 +1,244 @@
+#include "segtransfer/transfer/pipeline.h"
+
+#include "segtransfer/core/errors.h"
+#include "segtransfer/core/options.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <new>
+#include <set>
+#include <thread>
+
+#ifndef SEGTRANSFER_PRESET_DIR
+#define SEGTRANSFER_PRESET_DIR ""
+#endif
+
+namespace segtransfer {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> transfer_methods() { return {"nearest"}; }
+
+nlohmann::json options_to_json(const TransferOptions& options) {
+    return {{"method", options.method},
+            {"jobs", options.jobs},
+            {"intake", options.intake},
+            {"align", options.align}};
+}
+
+TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions& base) {
+    TransferOptions out = base;
+    if (j.is_null()) return out;
+    if (!j.is_object()) throw InputError("options must be a JSON object");
+    for (const auto& [key, value] : j.items()) {
+        if (key == "method") {
+            if (!value.is_string()) throw InputError("option 'method' must be a string");
+            out.method = value.get<std::string>();
+            const auto methods = transfer_methods();
+            if (std::find(methods.begin(), methods.end(), out.method) == methods.end()) {
+                std::string known;
+                for (const auto& m : methods) known += (known.empty() ? "" : ", ") + m;
+                throw InputError("unknown method '" + out.method + "' (known: " + known + ")");
+            }
+        } else if (key == "jobs") {
+            if (!value.is_number_integer() || value.get<int>() < 0)
+                throw InputError("option 'jobs' must be an integer >= 0");
+            out.jobs = value.get<int>();
+        } else if (key == "intake") {
+            apply_options(out.intake, value, "intake");
+        } else if (key == "align") {
+            apply_options(out.align, value, "align");
+        } else if (key == "name" || key == "description") {
+            // preset metadata, not an option
+        } else {
+            throw InputError("unknown option '" + key + "'");
+        }
+    }
+    return out;
+}
+
+namespace {
+
+std::vector<fs::path> preset_dirs() {
+    std::vector<fs::path> dirs;
+    if (const char* env = std::getenv("SEGTRANSFER_PRESETS"); env && *env) dirs.emplace_back(env);
+    if (*SEGTRANSFER_PRESET_DIR) dirs.emplace_back(SEGTRANSFER_PRESET_DIR);
+    return dirs;
+}
+
+nlohmann::json read_json_file(const fs::path& path) {
+    std::ifstream in(path);
+    if (!in) throw IoError(path.string() + ": cannot open the preset file");
+    try {
+        return nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw IoError(path.string() + ": not valid JSON (" + e.what() + ")");
+    }
+}
+
+}  // namespace
+
+std::vector<std::string> preset_names() {
+    std::set<std::string> names;
+    for (const auto& dir : preset_dirs()) {
+        std::error_code ec;
+        for (const auto& entry : fs::directory_iterator(dir, ec))
+            if (entry.path().extension() == ".json") names.insert(entry.path().stem().string());
+    }
+    return {names.begin(), names.end()};
+}
+
+nlohmann::json load_preset(const std::string& name_or_path) {
+    const fs::path direct(name_or_path);
+    std::error_code ec;
+    if (fs::is_regular_file(direct, ec)) return read_json_file(direct);
+    for (const auto& dir : preset_dirs()) {
+        const fs::path candidate = dir / (name_or_path + ".json");
+        if (fs::is_regular_file(candidate, ec)) return read_json_file(candidate);
+    }
+    std::string known;
+    for (const auto& n : preset_names()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown preset '" + name_or_path + "' (not a file; known presets: " +
+                     (known.empty() ? std::string("none found") : known) + ")");
+}
+
+struct PreparedSource::Impl {
+    const Mesh& source;
+    Labels labels;  // per polygon
+    TransferOptions options;
+    std::unique_ptr<NearestSource> nearest;
+};
+
+PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
+                               const TransferOptions& options, Report& report)
+    : impl_(new Impl{source, labels, options, nullptr}) {
+    StageTimer timer(report, "prepare_source");
+    validate_labels(source, labels);
+    const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
+    if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
+        throw InputError("the source has no labelled faces");
+    impl_->nearest = std::make_unique<NearestSource>(source, tri_labels, options.align);
+    report.set_counter("source_parts", labels.part_count());
+}
+
+PreparedSource::~PreparedSource() = default;
+
+const Labels& PreparedSource::labels() const { return impl_->labels; }
+
+TargetResult PreparedSource::transfer(const Mesh& target, const Progress& progress) const {
+    TargetResult result;
+    StageTimer timer(result.report, "total");
+    try {
+        progress.check();
+        const RigidAlignment alignment = impl_->nearest->align(target, progress, result.report);
+        const auto tri = impl_->nearest->transfer(target, alignment, progress, result.report);
+        result.labels = polygon_labels_from_triangles(target, tri);
+        result.report.data()["method"] = "nearest";
+        result.ok = true;
+    } catch (const CancelledError& e) {
+        result.error = e.what();
+        result.error_kind = "cancelled";
+    } catch (const InputError& e) {
+        result.error = e.what();
+        result.error_kind = "input";
+    } catch (const std::bad_alloc&) {
+        result.error = "out of memory";
+        result.error_kind = "internal";
+    } catch (const std::exception& e) {
+        result.error = e.what();
+        result.error_kind = "internal";
+    }
+    result.seconds = timer.elapsed();
+    return result;
+}
+
+std::vector<TargetResult> transfer_labels(const Mesh& source, const Labels& labels,
+                                          const std::vector<const Mesh*>& targets,
+                                          const TransferOptions& options, const Progress& progress,
+                                          Report& report) {
+    progress.report(0.0, "preparing the source");
+    PreparedSource prepared(source, labels, options, report);
+    std::vector<TargetResult> results(targets.size());
+    std::atomic<int> done{0};
+    std::mutex progress_mutex;
+    const int n = static_cast<int>(targets.size());
+    const int jobs = options.jobs > 0 ? options.jobs
+                                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    tbb::task_arena arena(std::min(std::max(1, n), jobs));
+    arena.execute([&] {
+        tbb::parallel_for(0, n, 1, [&](int i) {
+            if (progress.cancelled()) {
+                results[i].error = "cancelled before this target started";
+                results[i].error_kind = "cancelled";
+                return;
+            }
+            results[i] = prepared.transfer(*targets[i], progress);
+            const int finished = ++done;
+            std::lock_guard<std::mutex> lock(progress_mutex);
+            progress.report(static_cast<double>(finished) / std::max(1, n),
+                            "target " + std::to_string(finished) + " of " + std::to_string(n));
+        });
+    });
+    int ok = 0;
+    for (const auto& r : results) ok += r.ok ? 1 : 0;
+    report.set_counter("targets", n);
+    report.set_counter("targets_ok", ok);
+    report.set_counter("targets_failed", n - ok);
+    if (progress.cancelled()) report.warn("cancelled", "the transfer was cancelled by the caller");
+    return results;
+}
+
+nlohmann::json transfer_report_json(const Report& report, const std::vector<TargetResult>& results,
+                                    const std::vector<std::string>& target_names,
+                                    const Labels& source_labels) {
+    nlohmann::json out = report.to_json();
+    out["source_parts"] = source_labels.names;
+    out["targets"] = nlohmann::json::array();
+    for (size_t i = 0; i < results.size(); ++i) {
+        const auto& r = results[i];
+        nlohmann::json t = r.report.to_json();
+        t["name"] = i < target_names.size() ? target_names[i] : std::to_string(i);
+        t["ok"] = r.ok;
+        t["seconds_total"] = r.seconds;
+        if (!r.ok) {
+            t["error"] = r.error;
+            t["error_kind"] = r.error_kind;
+        } else {
+            std::map<int, int> counts;
+            for (int v : r.labels) counts[v]++;
+            nlohmann::json parts = nlohmann::json::object();
+            int present = 0;
+            for (const auto& [v, c] : counts) {
+                if (v < 0) {
+                    t["unassigned_faces"] = c;
+                    continue;
+                }
+                ++present;
+                const std::string name = v < static_cast<int>(source_labels.names.size())
+                                             ? source_labels.names[v]
+                                             : std::to_string(v);
+                parts[name] = c;
+            }
+            t["parts"] = parts;
+            t["part_count"] = present;
+            nlohmann::json missing = nlohmann::json::array();
+            for (int v = 0; v < source_labels.part_count(); ++v)
+                if (!counts.count(v))
+                    missing.push_back(v < static_cast<int>(source_labels.names.size())
+                                          ? nlohmann::json(source_labels.names[v])
+                                          : nlohmann::json(v));
+            t["parts_missing"] = missing;
+        }
+        out["targets"].push_back(std::move(t));
+    }
+    return out;
+}
+
+}  // namespace segtransfer

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Set-up on a fresh Debian 12 machine (as root): installs what is missing from Debian's
+# packages and PyPI (into .venv), then configures and builds (build/release).
+# Safe to re-run: it only does what is not done yet. Usage: tools/setup.sh [--no-build]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$(pwd)
+
+DEBIAN_PACKAGES=(
+  build-essential ninja-build cmake pkg-config
+  libopenmesh-dev libeigen3-dev libboost-graph-dev libboost-iostreams-dev libtbb-dev
+  libembree-dev libopenvdb-dev libnanoflann-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev libbenchmark-dev pybind11-dev libsuitesparse-dev
+  python3 python3-dev python3-venv python3-numpy
+  blender xvfb xauth clang libclang-rt-14-dev
+)
+
+log() { printf '\033[1m[setup]\033[0m %s\n' "$*" >&2; }
+
+missing=()
+for p in "${DEBIAN_PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  log "installing Debian packages: ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# The project's Python: Debian's (the same CPython 3.11 that Blender 3.4 embeds).
+PY=/usr/bin/python3
+if [ ! -x .venv/bin/python ]; then
+  log "creating .venv"
+  $PY -m venv .venv
+fi
+if ! .venv/bin/python -c "import numpy, pytest, matplotlib, scipy" 2>/dev/null \
+   || [ requirements.txt -nt .venv/.requirements-installed ]; then
+  log "installing PyPI packages into .venv"
+  .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt
+  touch .venv/.requirements-installed
+fi
+# Make `import segtransfer` work in the venv from the build tree.
+site=$(.venv/bin/python -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
+echo "$ROOT/build/release/python" > "$site/segtransfer-build.pth"
+
+[ "${1:-}" = "--no-build" ] && exit 0
+
+# Debian's CMake (the newer one on PATH elsewhere may be a pyenv shim).
+CMAKE=/usr/bin/cmake
+[ -x "$CMAKE" ] || CMAKE=cmake
+if [ ! -f build/release/build.ninja ]; then
+  log "configuring build/release"
+  $CMAKE -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release \
+    -DPython_EXECUTABLE="$ROOT/.venv/bin/python" ${SEGTRANSFER_CMAKE_ARGS:-} >/dev/null
+fi
+log "building build/release"
+if ! $CMAKE --build build/release -j"$(nproc)" >build/release/build.log 2>&1; then
+  grep -E 'error|Error' build/release/build.log | head -40 >&2
+  log "build failed (full log: build/release/build.log)"
+  exit 1
+fi

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# The README's test command (and .ci/run): set-up, then every test of the project:
+# C++ (ctest), the Python module and add-on core (pytest), the Blender tests.
+set -uo pipefail
+cd "$(dirname "$0")/.."
+tools/setup.sh || exit 1
+status=0
+
+echo "== C++ tests (ctest)"
+/usr/bin/ctest --test-dir build/release --output-on-failure -j2 -LE slow || status=1
+
+echo "== Python tests (pytest)"
+SEGTRANSFER_BIN="$PWD/build/release/bin" .venv/bin/python -m pytest -q \
+  native/python/tests $( [ -d addon/tests ] && echo addon/tests ) || status=1
+
+exit $status
