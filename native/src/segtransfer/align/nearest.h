@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -50,10 +51,26 @@ public:
     std::vector<int> transfer(const Mesh& target, const RigidAlignment& alignment,
                               const Progress& progress, Report& report) const;
 
+    //! The labelled source triangle whose surface is closest to `point` (source coordinates),
+    //! by an exact closest-point-on-triangle query; `closest` receives the closest point.
+    int closest_labelled_triangle(const Vec3& point, Vec3* closest = nullptr) const;
+
     struct Impl;
 
 private:
     std::unique_ptr<Impl> impl_;
 };
+
+//! The 24 proper rotations that map the coordinate axes onto themselves (axis permutations with
+//! sign flips, det = +1); index 0 is the identity.
+const std::array<Eigen::Matrix3d, 24>& axis_rotations();
+
+//! Closest point of triangle (a, b, c) to p (Ericson, Real-Time Collision Detection, 5.1.5);
+//! exact for degenerate triangles too.
+Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+//! `count` points on the surface, uniform by area (stratified along the area CDF) and
+//! deterministic for a given seed. The mesh must have positive area.
+std::vector<Vec3> sample_surface(const Mesh& mesh, int count, int seed);
 
 }  // namespace segtransfer

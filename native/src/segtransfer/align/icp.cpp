@@ -1,0 +1,113 @@
+#include "segtransfer/align/internal.h"
+#include "segtransfer/core/errors.h"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <nanoflann.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace segtransfer::align_detail {
+
+namespace {
+
+struct Cloud {
+    std::vector<Vec3> points;
+    std::size_t kdtree_get_point_count() const { return points.size(); }
+    double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][d]; }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const {
+        return false;
+    }
+};
+
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
+                                                 Cloud, 3, std::uint32_t>;
+
+}  // namespace
+
+struct PointTree::Impl {
+    Cloud cloud;
+    std::unique_ptr<Tree> tree;
+};
+
+PointTree::PointTree(std::vector<Vec3> points) : impl_(std::make_unique<Impl>()) {
+    ST_ASSERT(!points.empty(), "a point tree needs at least one point");
+    impl_->cloud.points = std::move(points);
+    impl_->tree = std::make_unique<Tree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+}
+
+PointTree::~PointTree() = default;
+
+int PointTree::nearest(const Vec3& query, double& distance2) const {
+    std::uint32_t index = 0;
+    distance2 = std::numeric_limits<double>::infinity();
+    impl_->tree->knnSearch(query.data(), 1, &index, &distance2);
+    return static_cast<int>(index);
+}
+
+const std::vector<Vec3>& PointTree::points() const { return impl_->cloud.points; }
+
+double chamfer_distance(const PointTree& source, const PointTree& target,
+                        const Eigen::Matrix3d& rotation, const Vec3& translation) {
+    double to_source = 0.0, to_target = 0.0, d2 = 0.0;
+    for (const Vec3& z : target.points()) {
+        source.nearest(rotation * z + translation, d2);
+        to_source += std::sqrt(d2);
+    }
+    const Eigen::Matrix3d inverse = rotation.transpose();
+    for (const Vec3& y : source.points()) {
+        target.nearest(inverse * (y - translation), d2);
+        to_target += std::sqrt(d2);
+    }
+    return 0.5 * (to_source / target.points().size() + to_target / source.points().size());
+}
+
+IcpResult run_icp(const PointTree& source, const PointTree& target,
+                  const Eigen::Matrix3d& initial, int max_iterations, double tolerance) {
+    IcpResult result;
+    result.rotation = initial;
+    const auto& z = target.points();
+    const auto& y = source.points();
+    const std::size_t n = z.size();
+    std::vector<int> match(n);
+    double previous_rms = std::numeric_limits<double>::infinity();
+    bool converged = false;
+    for (int it = 0; it < max_iterations; ++it) {
+        double sum2 = 0.0, d2 = 0.0;
+        for (std::size_t i = 0; i < n; ++i) {
+            match[i] = source.nearest(result.rotation * z[i] + result.translation, d2);
+            sum2 += d2;
+        }
+        const double rms = std::sqrt(sum2 / n);
+        if (std::abs(previous_rms - rms) < tolerance) {
+            converged = true;
+            break;
+        }
+        previous_rms = rms;
+
+        // Kabsch: the rotation minimising sum |R z_i + t - y_match(i)|^2, det = +1.
+        Vec3 mean_z = Vec3::Zero(), mean_y = Vec3::Zero();
+        for (std::size_t i = 0; i < n; ++i) {
+            mean_z += z[i];
+            mean_y += y[match[i]];
+        }
+        mean_z /= static_cast<double>(n);
+        mean_y /= static_cast<double>(n);
+        Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+        for (std::size_t i = 0; i < n; ++i) h += (z[i] - mean_z) * (y[match[i]] - mean_y).transpose();
+        Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+        if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1.0;
+        result.rotation = svd.matrixV() * d * svd.matrixU().transpose();
+        result.translation = mean_y - result.rotation * mean_z;
+        result.iterations = it + 1;
+    }
+    result.hit_limit = max_iterations > 0 && !converged;
+    result.chamfer = chamfer_distance(source, target, result.rotation, result.translation);
+    return result;
+}
+
+}  // namespace segtransfer::align_detail
