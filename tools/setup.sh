@@ -41,6 +41,13 @@ if ! .venv/bin/python -c "import numpy, pytest, matplotlib, scipy" 2>/dev/null \
   .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt
   touch .venv/.requirements-installed
 fi
+# The Blender 5.0 Python module for the add-on tests (requirements-blender.txt; 374 MB once).
+if ! .venv/bin/python -c "import importlib.util as u, sys; sys.exit(u.find_spec('bpy') is None)" 2>/dev/null \
+   || [ requirements-blender.txt -nt .venv/.requirements-blender-installed ]; then
+  log "installing the bpy module into .venv"
+  .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements-blender.txt
+  touch .venv/.requirements-blender-installed
+fi
 # Make `import segtransfer` work in the venv from the build tree.
 site=$(.venv/bin/python -c "import sysconfig; print(sysconfig.get_paths()['purelib'])")
 echo "$ROOT/build/release/python" > "$site/segtransfer-build.pth"
