@@ -1,0 +1,367 @@
+#include "segtransfer/analysis/msp.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <queue>
+#include <string>
+
+namespace segtransfer {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Symbolic perturbation: a vertex exactly on the plane counts as being on the positive side,
+// so every triangle not touching v is cut by the plane in zero or two edges.
+inline bool positive(double s) { return s >= 0.0; }
+
+// Point where the plane (signed distances sa, sb of the end points) cuts segment a-b.
+inline Vec3 cut_point(const Vec3& a, const Vec3& b, double sa, double sb) {
+    const double t = sa / (sa - sb);
+    return a + t * (b - a);
+}
+
+// A unit tangent at v fixed by v's mesh neighbourhood (rigid-motion and scale invariant).
+bool tangent_frame(const Mesh& mesh, const MeshTopology& topo, int v, Vec3& u, Vec3& w) {
+    const Vec3& n = topo.vertex_normals[v];
+    if (n.squaredNorm() == 0.0) return false;
+    const Vec3& p = mesh.positions[v];
+    for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
+        Vec3 e = mesh.positions[topo.vertex_neighbors[k]] - p;
+        e -= e.dot(n) * n;
+        const double len = e.norm();
+        if (len > 1e-12 * (topo.mean_edge_length + 1e-300)) {
+            u = e / len;
+            w = n.cross(u);
+            return true;
+        }
+    }
+    return false;
+}
+
+// One contour being traced from v: it left v's ring through `edge` of a ring triangle and is
+// now at point x on edge e of triangle t.
+struct Walk {
+    int t, e;        // current triangle and the edge where the contour leaves it
+    int va, vb;      // end points of that edge
+    double sa, sb;   // their signed distances to the plane
+    Vec3 x;          // where the contour crosses that edge
+    double length;   // from v to x
+    double lat, h;   // x in the slice plane: lateral offset and depth below v
+    double depth;    // nearest crossing of the inward normal line so far
+    int direction;   // which plane
+    int back_at;     // ring triangle where it closed (when closed)
+    int steps;       // triangles crossed
+    enum Status : char { Running, Closed, Open, Dead } status;
+};
+
+struct Plane {
+    Vec3 d;        // plane normal
+    Vec3 lateral;  // n x d: in the plane, perpendicular to the vertex normal
+};
+
+class Tracer {
+public:
+    Tracer(const Mesh& mesh, const MeshTopology& topo) : mesh_(mesh), topo_(topo) {}
+
+    // Starts a walk for every ring triangle of v whose edge opposite v the plane cuts.
+    void start(int v, const Plane& plane, int direction, std::vector<Walk>& walks) const {
+        const Vec3& p = mesh_.positions[v];
+        const Vec3& n = topo_.vertex_normals[v];
+        for (int k = topo_.vertex_triangle_start[v]; k < topo_.vertex_triangle_start[v + 1]; ++k) {
+            const int t = topo_.vertex_triangles[k];
+            const auto& f = mesh_.triangles[t];
+            const int corner = f[0] == v ? 0 : (f[1] == v ? 1 : 2);
+            const int e = (corner + 1) % 3;
+            const int va = f[e], vb = f[(e + 1) % 3];
+            const double sa = plane.d.dot(mesh_.positions[va] - p);
+            const double sb = plane.d.dot(mesh_.positions[vb] - p);
+            if (positive(sa) == positive(sb)) continue;
+            Walk w;
+            w.t = t, w.e = e, w.va = va, w.vb = vb, w.sa = sa, w.sb = sb;
+            w.x = cut_point(mesh_.positions[va], mesh_.positions[vb], sa, sb);
+            w.length = (w.x - p).norm();
+            w.lat = plane.lateral.dot(w.x - p);
+            w.h = -n.dot(w.x - p);
+            w.depth = kInf;
+            w.direction = direction;
+            w.back_at = t;  // the ring triangle it started from (used to pair up loops)
+            w.steps = 0;
+            w.status = Walk::Running;
+            walks.push_back(w);
+        }
+    }
+
+    // Advances the walk until it closes at v, runs into a hole, or is longer than `limit`.
+    // `steps` counts triangle steps (the caller bounds the total).
+    void advance(int v, const Plane& plane, Walk& w, double limit, long& steps) const {
+        const Vec3& p = mesh_.positions[v];
+        const Vec3& n = topo_.vertex_normals[v];
+        while (w.length <= limit) {
+            ++steps;
+            // A planar contour crosses each triangle at most once; more means broken topology.
+            if (++w.steps > mesh_.triangle_count()) {
+                w.status = Walk::Dead;
+                bound_hit_ = true;
+                return;
+            }
+            const int tn = topo_.triangle_neighbors[w.t][w.e];
+            if (tn < 0) {
+                w.status = Walk::Open;
+                return;
+            }
+            const int en = topo_.triangle_neighbor_edge[w.t][w.e];
+            const auto& f = mesh_.triangles[tn];
+            const int c = f[(en + 2) % 3];
+            if (c == v) {
+                w.length += (p - w.x).norm();
+                w.back_at = tn;
+                w.status = Walk::Closed;
+                return;
+            }
+            // Orient the entry edge by vertex identity (robust to inconsistent winding).
+            const int a = f[en], b = f[(en + 1) % 3];
+            const double s_a = (a == w.va) ? w.sa : w.sb;
+            const double s_b = (b == w.vb) ? w.sb : w.sa;
+            const double sc = plane.d.dot(mesh_.positions[c] - p);
+            // The exit edge joins c with the entry vertex on the other side of the plane.
+            if (positive(sc) == positive(s_a)) {
+                w.va = b, w.sa = s_b;
+                w.e = (en + 1) % 3;
+            } else {
+                w.va = a, w.sa = s_a;
+                w.e = (en + 2) % 3;
+            }
+            w.vb = c, w.sb = sc;
+            w.t = tn;
+            const Vec3 y = cut_point(mesh_.positions[w.va], mesh_.positions[c], w.sa, sc);
+            w.length += (y - w.x).norm();
+            const double lat = plane.lateral.dot(y - p);
+            const double h = -n.dot(y - p);
+            if ((w.lat >= 0.0) != (lat >= 0.0)) {
+                const double denom = w.lat - lat;
+                const double hc = denom != 0.0 ? w.h + (h - w.h) * w.lat / denom : h;
+                if (hc > 0.0) w.depth = std::min(w.depth, hc);
+            }
+            w.x = y, w.lat = lat, w.h = h;
+        }
+    }
+
+    // Shortest closed contour over the given planes, growing all walks together (iterative
+    // deepening of a common length limit) so that no walk goes much beyond the answer: the
+    // work is about (number of planes) x (minimum perimeter) / (edge length).
+    struct Best {
+        double perimeter = kInf;
+        double depth = kInf;
+        int direction = -1;
+        bool open = false;
+        bool bound_hit = false;
+        long steps = 0;
+    };
+    Best shortest(int v, const std::vector<Plane>& planes, double give_up_after,
+                  std::vector<Walk>& walks) const {
+        Best best;
+        walks.clear();
+        for (int i = 0; i < static_cast<int>(planes.size()); ++i) start(v, planes[i], i, walks);
+        if (walks.empty()) return best;
+        // Two walks of one plane that close at each other's start triangle trace the same
+        // loop in opposite senses; keep only the first walk of each plane unless the plane
+        // cuts the ring more than twice (a saddle, where several loops meet at v).
+        {
+            int per_plane[64] = {0};
+            for (const Walk& w : walks) ++per_plane[std::min(w.direction, 63)];
+            size_t out = 0;
+            int previous = -1;
+            for (size_t i = 0; i < walks.size(); ++i) {
+                const int dir = walks[i].direction;
+                const bool first_of_plane = dir != previous;
+                previous = dir;
+                if (per_plane[std::min(dir, 63)] <= 2 && !first_of_plane) continue;
+                walks[out++] = walks[i];
+            }
+            walks.resize(out);
+        }
+        double ring = 0.0;
+        for (int k = topo_.vertex_neighbor_start[v]; k < topo_.vertex_neighbor_start[v + 1]; ++k)
+            ring += (mesh_.positions[topo_.vertex_neighbors[k]] - mesh_.positions[v]).norm();
+        double limit = std::max(ring, 1e-300);  // about the perimeter of the one-ring
+        long steps = 0;
+        bound_hit_ = false;
+        while (true) {
+            const double cap = std::min({limit, best.perimeter, give_up_after});
+            bool running = false;
+            for (Walk& w : walks) {
+                if (w.status != Walk::Running) continue;
+                advance(v, planes[w.direction], w, cap, steps);
+                if (w.status == Walk::Closed && w.length < best.perimeter) {
+                    best.perimeter = w.length;
+                    best.depth = w.depth;
+                    best.direction = w.direction;
+                } else if (w.status == Walk::Open) {
+                    best.open = true;
+                } else if (w.status == Walk::Running) {
+                    running = true;
+                }
+            }
+            if (!running || best.perimeter <= limit || give_up_after <= limit) break;
+            limit *= 1.5;
+        }
+        best.bound_hit = bound_hit_;
+        best.steps = steps;
+        return best;
+    }
+
+    mutable bool bound_hit_ = false;
+
+private:
+    const Mesh& mesh_;
+    const MeshTopology& topo_;
+};
+
+}  // namespace
+
+SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, const Vec3& plane_normal,
+                         double give_up_after) {
+    SliceContour out;
+    Tracer tracer(mesh, topo);
+    std::vector<Walk> walks;
+    const std::vector<Plane> planes{{plane_normal, topo.vertex_normals[v].cross(plane_normal)}};
+    const auto best = tracer.shortest(v, planes, give_up_after, walks);
+    out.perimeter = best.perimeter;
+    out.depth = best.depth;
+    out.open = best.open;
+    out.steps = best.steps;
+    return out;
+}
+
+MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions,
+                      const Progress& progress, Report& report) {
+    const int nv = mesh.vertex_count();
+    directions = std::clamp(directions, 1, 64);
+    MspValues out;
+    out.perimeter.assign(nv, kInf);
+    out.depth.assign(nv, kInf);
+    out.plane_normal.assign(nv, Vec3::Zero());
+    std::vector<char> open(nv, 0);
+    std::atomic<bool> cancelled{false};
+
+    // Precomputed rotation steps (planes repeat after 180 degrees).
+    std::vector<double> cs(directions), sn(directions);
+    for (int i = 0; i < directions; ++i) {
+        cs[i] = std::cos(M_PI * i / directions);
+        sn[i] = std::sin(M_PI * i / directions);
+    }
+
+    std::atomic<long> bound_hits{0};
+    std::atomic<long> total_steps{0};
+    tbb::parallel_for(tbb::blocked_range<int>(0, nv, 256), [&](const tbb::blocked_range<int>& r) {
+        if (cancelled.load(std::memory_order_relaxed)) return;
+        if (progress.cancelled()) {
+            cancelled = true;
+            return;
+        }
+        Tracer tracer(mesh, topo);
+        std::vector<Walk> walks;
+        std::vector<Plane> planes(directions);
+        long steps = 0;
+        for (int v = r.begin(); v < r.end(); ++v) {
+            Vec3 u, w;
+            if (!tangent_frame(mesh, topo, v, u, w)) continue;
+            const Vec3& n = topo.vertex_normals[v];
+            for (int i = 0; i < directions; ++i) {
+                planes[i].d = cs[i] * u + sn[i] * w;
+                planes[i].lateral = n.cross(planes[i].d);
+            }
+            const auto best = tracer.shortest(v, planes, kInf, walks);
+            if (best.open) open[v] = 1;
+            if (best.bound_hit) ++bound_hits;
+            steps += best.steps;
+            if (best.direction >= 0) {
+                out.perimeter[v] = best.perimeter;
+                out.depth[v] = best.depth;
+                out.plane_normal[v] = planes[best.direction].d;
+            }
+        }
+        total_steps += steps;
+    });
+    out.steps = total_steps.load();
+    progress.check();
+    if (bound_hits > 0)
+        report.warn("msp_step_bound",
+                    std::to_string(bound_hits.load()) +
+                        " vertices hit the step bound of the slice tracing; their MSP is the "
+                        "shortest slice closed by then",
+                    "mesh");
+    progress.check();
+
+    for (int v = 0; v < nv; ++v) out.open_vertices += open[v];
+    if (out.open_vertices > 0)
+        report.warn("msp_open_contour",
+                    std::to_string(out.open_vertices) +
+                        " vertices have slices that run into a hole of the mesh; those slices "
+                        "were ignored",
+                    "mesh");
+
+    // Unresolved vertices take the mean of resolved neighbours, growing inwards (breadth first)
+    // from the resolved ones; a component with no resolved vertex at all uses the perimeter of
+    // the sphere of its area.
+    std::vector<int> unresolved;
+    for (int v = 0; v < nv; ++v)
+        if (!std::isfinite(out.perimeter[v])) unresolved.push_back(v);
+    out.unresolved_vertices = static_cast<int>(unresolved.size());
+    if (!unresolved.empty()) {
+        std::vector<char> known(nv, 0);
+        std::queue<int> queue;
+        for (int v = 0; v < nv; ++v)
+            if (std::isfinite(out.perimeter[v])) known[v] = 1;
+        for (int v : unresolved)
+            for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k)
+                if (known[topo.vertex_neighbors[k]]) {
+                    queue.push(v);
+                    break;
+                }
+        std::vector<char> queued(nv, 0);
+        for (std::queue<int> q = queue; !q.empty(); q.pop()) queued[q.front()] = 1;
+        while (!queue.empty()) {
+            const int v = queue.front();
+            queue.pop();
+            double sum = 0.0;
+            int cnt = 0;
+            for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
+                const int nb = topo.vertex_neighbors[k];
+                if (known[nb]) {
+                    sum += out.perimeter[nb];
+                    ++cnt;
+                } else if (!queued[nb]) {
+                    queued[nb] = 1;
+                    queue.push(nb);
+                }
+            }
+            if (cnt > 0) out.perimeter[v] = sum / cnt;
+            known[v] = 1;
+        }
+        std::vector<double> component_area(topo.component_count, 0.0);
+        for (int v = 0; v < nv; ++v) component_area[topo.vertex_component[v]] += topo.vertex_areas[v];
+        int fallback = 0;
+        for (int v : unresolved)
+            if (!std::isfinite(out.perimeter[v])) {
+                out.perimeter[v] = 2.0 * M_PI * std::sqrt(component_area[topo.vertex_component[v]] / (4.0 * M_PI));
+                ++fallback;
+            }
+        report.warn("msp_unresolved",
+                    std::to_string(out.unresolved_vertices) +
+                        " vertices have no closed slice (open or degenerate surface); their MSP "
+                        "was filled in from neighbours" +
+                        (fallback > 0 ? " (" + std::to_string(fallback) +
+                                            " from the area of their component)"
+                                      : std::string()),
+                    "mesh");
+    }
+    return out;
+}
+
+}  // namespace segtransfer

@@ -1,0 +1,53 @@
+#pragma once
+//! \file msp.h
+//! Minimum slice perimeter (thesis 3.1): for a vertex p, the shortest closed contour of the
+//! planar slices through p that contain p's normal. Each contour is traced across faces from p
+//! (the mesh is never intersected as a whole), and a trace stops as soon as it is longer than
+//! the best contour found so far for that vertex.
+
+#include "segtransfer/analysis/mesh_topology.h"
+#include "segtransfer/core/mesh.h"
+#include "segtransfer/core/progress.h"
+#include "segtransfer/core/report.h"
+
+#include <limits>
+#include <vector>
+
+namespace segtransfer {
+
+//! One slice of the mesh through vertex v.
+struct SliceContour {
+    double perimeter = std::numeric_limits<double>::infinity();  //!< closed contour through v
+    //! Distance from v along its inward normal to the far side of the same contour (the
+    //! local thickness in that slice); +inf when the inward line leaves the contour unmet.
+    double depth = std::numeric_limits<double>::infinity();
+    bool open = false;  //!< the contour ran into a hole (boundary or non-manifold edge)
+    long steps = 0;     //!< triangles crossed while tracing
+};
+
+//! Traces the slice of the plane through vertex v with unit normal `plane_normal` (which must
+//! be perpendicular to v's normal). Where several loops meet at v (a saddle) the shortest is
+//! returned. A trace longer than `give_up_after` stops early (perimeter stays +inf).
+SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, const Vec3& plane_normal,
+                         double give_up_after = std::numeric_limits<double>::infinity());
+
+//! Per-vertex MSP values.
+struct MspValues {
+    std::vector<double> perimeter;    //!< MSP (mesh units); see compute_msp for unresolved vertices
+    std::vector<double> depth;        //!< inward thickness in the minimum slice (+inf: not found)
+    std::vector<Vec3> plane_normal;   //!< normal of the minimum slice plane (zero if unresolved)
+    int open_vertices = 0;            //!< vertices where some slice ran into a hole
+    int unresolved_vertices = 0;      //!< vertices without any closed slice (value filled in)
+    long steps = 0;                   //!< triangles crossed by all traces (the cost)
+};
+
+//! MSP of every vertex with `directions` planes rotated about the normal in steps of
+//! 180 / directions degrees (the first plane is fixed by the vertex's first neighbour, so the
+//! result does not change under rigid motions or scaling). A slice that runs into a hole of
+//! an open mesh does not count; a vertex all of whose slices do is "unresolved" and takes the
+//! mean of resolved neighbours (growing inwards from them, report code `msp_unresolved`).
+//! Runs in parallel; calls progress.check() between blocks.
+MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions,
+                      const Progress& progress, Report& report);
+
+}  // namespace segtransfer

@@ -1,0 +1,73 @@
+#include "segtransfer/analysis/surface_functions.h"
+
+#include "segtransfer/analysis/agd.h"
+#include "segtransfer/analysis/feature.h"
+#include "segtransfer/analysis/msp.h"
+#include "segtransfer/analysis/msp_gradient.h"
+#include "segtransfer/core/errors.h"
+
+#include <string>
+
+namespace segtransfer {
+
+SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
+                                 const Progress& progress, Report& report) {
+    if (mesh.triangle_count() == 0 || mesh.vertex_count() == 0)
+        throw InputError("analysis: the mesh has no triangles");
+    if (options.slice_directions < 1 || options.slice_directions > 360)
+        throw InputError("option 'analysis.slice_directions' must be in [1, 360], got " +
+                         std::to_string(options.slice_directions));
+    if (!(options.gradient_radius > 0.0))
+        throw InputError("option 'analysis.gradient_radius' must be positive");
+    SurfaceFunctions out;
+    {
+        StageTimer timer(report, "analysis.topology");
+        out.topology = build_topology(mesh);
+    }
+    const MeshTopology& topo = out.topology;
+    out.normals = topo.vertex_normals;
+    out.vertex_areas = topo.vertex_areas;
+    int degenerate = 0;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+        if (topo.vertex_normals[v].squaredNorm() == 0.0) ++degenerate;
+    if (degenerate > 0)
+        report.warn("analysis_degenerate_normals",
+                    std::to_string(degenerate) +
+                        " vertices have no normal (isolated, or only in zero-area faces)",
+                    "mesh");
+    progress.report(0.0, "MSP");
+    {
+        StageTimer timer(report, "analysis.msp");
+        MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report);
+        out.msp = std::move(msp.perimeter);
+        out.msp_depth = std::move(msp.depth);
+        report.set_counter("analysis.msp_open_vertices", msp.open_vertices);
+        report.set_counter("analysis.msp_unresolved_vertices", msp.unresolved_vertices);
+        report.set_counter("analysis.msp_steps", static_cast<double>(msp.steps));
+    }
+    progress.report(0.6, "MSP gradient");
+    {
+        StageTimer timer(report, "analysis.msp_gradient");
+        out.msp_gradient = compute_msp_gradient(mesh, topo, out.msp,
+                                                options.gradient_radius * topo.bbox_diagonal, progress);
+    }
+    progress.report(0.7, "AGD");
+    {
+        StageTimer timer(report, "analysis.agd");
+        out.agd_raw = compute_agd(mesh, topo, options.agd_samples, progress);
+        out.agd = out.agd_raw;
+        normalise_unit_range(out.agd);
+    }
+    {
+        StageTimer timer(report, "analysis.feature");
+        DihedralFeature f = compute_dihedral_feature(mesh, topo);
+        out.feature = std::move(f.feature);
+        out.concavity = std::move(f.concavity);
+    }
+    report.set_counter("analysis.vertices", mesh.vertex_count());
+    report.set_counter("analysis.components", topo.component_count);
+    progress.report(1.0, "analysis done");
+    return out;
+}
+
+}  // namespace segtransfer

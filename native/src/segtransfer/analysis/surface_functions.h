@@ -1,0 +1,50 @@
+#pragma once
+//! \file surface_functions.h
+//! The analysis stage (thesis chapter 3): per-vertex MSP, MSP gradient, AGD and dihedral
+//! feature, computed once per mesh and used by the skeleton, correspondence and transfer.
+
+#include "segtransfer/analysis/mesh_topology.h"
+#include "segtransfer/core/mesh.h"
+#include "segtransfer/core/progress.h"
+#include "segtransfer/core/report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <vector>
+
+namespace segtransfer {
+
+struct AnalysisOptions {
+    int slice_directions = 16;     //!< MSP slice planes per vertex, 180/n degrees apart (thesis 3.1)
+    double gradient_radius = 0.02; //!< MSP gradient neighbourhood radius / bounding-box diagonal (3.2)
+    int agd_samples = 48;          //!< AGD geodesic sources (farthest-point sampled); 0 = exact
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_directions, gradient_radius,
+                                                agd_samples)
+
+//! Per-vertex functions of one mesh; every vector has one entry per mesh vertex.
+struct SurfaceFunctions {
+    std::vector<double> msp;           //!< minimum slice perimeter, mesh units (3.1)
+    std::vector<double> msp_depth;     //!< inward thickness in the minimum slice (+inf: none)
+    std::vector<double> msp_gradient;  //!< MSP gradient magnitude, dimensionless (3.2)
+    std::vector<double> agd;           //!< average geodesic distance normalised to [0, 1]
+    std::vector<double> agd_raw;       //!< the same in mesh units
+    std::vector<double> feature;       //!< mean dihedral angle of the vertex's edges, [0, 1]
+    std::vector<double> concavity;     //!< mean signed dihedral angle, radians (< 0: concave)
+    std::vector<Vec3> normals;         //!< unit outward vertex normals (angle weighted)
+    std::vector<double> vertex_areas;  //!< a third of the area of the vertex's triangles
+    MeshTopology topology;             //!< adjacency the functions were computed on
+
+    //! Radius of the circle whose perimeter is the MSP of v.
+    double msp_radius(int v) const { return msp[v] / (2.0 * M_PI); }
+};
+
+//! Computes every function. Report: seconds under "analysis.topology", "analysis.msp",
+//! "analysis.msp_gradient", "analysis.agd", "analysis.feature"; warnings msp_open_contour,
+//! msp_unresolved, analysis_degenerate_normals. Throws InputError for a mesh without
+//! triangles, CancelledError when cancelled.
+SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
+                                 const Progress& progress, Report& report);
+
+}  // namespace segtransfer

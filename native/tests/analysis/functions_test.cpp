@@ -1,0 +1,105 @@
+#include "analysis/test_shapes.h"
+
+#include "segtransfer/analysis/agd.h"
+#include "segtransfer/analysis/feature.h"
+#include "segtransfer/analysis/msp_gradient.h"
+#include "segtransfer/analysis/surface_functions.h"
+#include "segtransfer/core/errors.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace segtransfer;
+
+TEST(Agd, SampledIsWithinTwoPercentOfExact) {
+    const Mesh m = test::stepped_rod(0.4, 0.8, 2.0, 0.5, 32);
+    ASSERT_LT(m.vertex_count(), 3000);
+    const MeshTopology topo = build_topology(m);
+    std::vector<double> exact = compute_agd_exact(m, topo, Progress());
+    std::vector<double> sampled = compute_agd(m, topo, AnalysisOptions{}.agd_samples, Progress());
+    normalise_unit_range(exact);
+    normalise_unit_range(sampled);
+    double worst = 0.0;
+    for (int v = 0; v < m.vertex_count(); ++v) worst = std::max(worst, std::abs(exact[v] - sampled[v]));
+    RecordProperty("agd_max_error", std::to_string(worst));
+    EXPECT_LE(worst, 0.02);
+}
+
+TEST(Agd, CentreIsLowestAndTipsHighest) {
+    const Mesh m = test::capsule(0.5, 3.0, 32);
+    Report report;
+    const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
+    int lo = 0, hi = 0;
+    for (int v = 0; v < m.vertex_count(); ++v) {
+        if (f.agd[v] < f.agd[lo]) lo = v;
+        if (f.agd[v] > f.agd[hi]) hi = v;
+    }
+    EXPECT_LT(std::abs(m.positions[lo].z()), 0.3);
+    EXPECT_GT(std::abs(m.positions[hi].z()), 3.2);
+    EXPECT_DOUBLE_EQ(f.agd[lo], 0.0);
+    EXPECT_DOUBLE_EQ(f.agd[hi], 1.0);
+}
+
+TEST(MspGradient, PeaksWhereTheRadiusChanges) {
+    const Mesh m = test::stepped_rod(0.5, 1.0, 4.0, 0.5, 48);
+    Report report;
+    const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
+    double flat = 0.0, step = 0.0;
+    for (int v = 0; v < m.vertex_count(); ++v) {
+        const double z = m.positions[v].z();
+        if (std::abs(z) < 0.15) step = std::max(step, f.msp_gradient[v]);
+        if (std::abs(z - 2.5) < 0.5 || std::abs(z + 2.5) < 0.5) flat = std::max(flat, f.msp_gradient[v]);
+    }
+    EXPECT_GT(step, 5.0 * flat);
+    EXPECT_GT(step, 0.1);
+}
+
+TEST(MspGradient, DoesNotChangeWithScale) {
+    const Mesh m = test::stepped_rod(0.5, 1.0, 2.0, 0.5, 32);
+    const Mesh big = test::transformed(m, Eigen::Matrix3d::Identity(), Vec3::Zero(), 4.0);
+    Report r1, r2;
+    const SurfaceFunctions a = analyse_surface(m, AnalysisOptions{}, Progress(), r1);
+    const SurfaceFunctions b = analyse_surface(big, AnalysisOptions{}, Progress(), r2);
+    for (int v = 0; v < m.vertex_count(); ++v)
+        EXPECT_NEAR(a.msp_gradient[v], b.msp_gradient[v], 1e-6 * (1.0 + a.msp_gradient[v]));
+}
+
+TEST(Feature, SharpBoxEdgesAreOneAndFacesZero) {
+    const Mesh m = test::box(1.0, 1.0, 1.0, 6);
+    const MeshTopology topo = build_topology(m);
+    const DihedralFeature f = compute_dihedral_feature(m, topo);
+    for (int v = 0; v < m.vertex_count(); ++v) {
+        const Vec3 p = m.positions[v].cwiseAbs();
+        const int on_faces = (p.x() > 0.999) + (p.y() > 0.999) + (p.z() > 0.999);
+        if (on_faces == 1) {
+            EXPECT_NEAR(f.feature[v], 0.0, 1e-9);
+        }
+        if (on_faces >= 2) {
+            EXPECT_GT(f.feature[v], 0.2);
+            EXPECT_GT(f.concavity[v], 0.0) << "a box is convex";
+        }
+        EXPECT_LE(f.feature[v], 1.0);
+    }
+}
+
+TEST(Analysis, ReportsSecondsAndRefusesAnEmptyMesh) {
+    Report report;
+    EXPECT_THROW(analyse_surface(Mesh{}, AnalysisOptions{}, Progress(), report), InputError);
+    const Mesh m = test::sphere(1.0, 24);
+    const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
+    EXPECT_EQ(f.msp.size(), m.positions.size());
+    EXPECT_GT(report.seconds("analysis.msp"), 0.0);
+    AnalysisOptions bad;
+    bad.slice_directions = 0;
+    EXPECT_THROW(analyse_surface(m, bad, Progress(), report), InputError);
+}
+
+TEST(Analysis, CancelledBeforeItStarts) {
+    auto token = std::make_shared<CancelToken>();
+    token->cancel();
+    Report report;
+    EXPECT_THROW(analyse_surface(test::sphere(1.0, 24), AnalysisOptions{}, Progress({}, token), report),
+                 CancelledError);
+}
