@@ -7,7 +7,7 @@ if(bench_sources)
   target_link_libraries(segtransfer_microbench PRIVATE
     segtransfer_all segtransfer_fixtures benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(segtransfer_microbench PRIVATE
-    SEGTRANSFER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SEGTRANSFER_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    SEGTRANSFER_SOURCE_DIR="${segtransfer_SOURCE_DIR}" SEGTRANSFER_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set_target_properties(segtransfer_microbench PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()

@@ -1,6 +1,8 @@
 #include "segtransfer/align/internal.h"
 #include "segtransfer/core/errors.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <nanoflann.hpp>
@@ -30,12 +32,14 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<do
 
 struct PointTree::Impl {
     Cloud cloud;
+    std::vector<Vec3> normals;
     std::unique_ptr<Tree> tree;
 };
 
-PointTree::PointTree(std::vector<Vec3> points) : impl_(std::make_unique<Impl>()) {
-    ST_ASSERT(!points.empty(), "a point tree needs at least one point");
-    impl_->cloud.points = std::move(points);
+PointTree::PointTree(Samples samples) : impl_(std::make_unique<Impl>()) {
+    ST_ASSERT(!samples.points.empty(), "a point tree needs at least one point");
+    impl_->cloud.points = std::move(samples.points);
+    impl_->normals = std::move(samples.normals);
     impl_->tree = std::make_unique<Tree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
 }
 
@@ -49,6 +53,7 @@ int PointTree::nearest(const Vec3& query, double& distance2) const {
 }
 
 const std::vector<Vec3>& PointTree::points() const { return impl_->cloud.points; }
+const std::vector<Vec3>& PointTree::normals() const { return impl_->normals; }
 
 double chamfer_distance(const PointTree& source, const PointTree& target,
                         const Eigen::Matrix3d& rotation, const Vec3& translation) {
@@ -65,10 +70,70 @@ double chamfer_distance(const PointTree& source, const PointTree& target,
     return 0.5 * (to_source / target.points().size() + to_target / source.points().size());
 }
 
-IcpResult run_icp(const PointTree& source, const PointTree& target,
-                  const Eigen::Matrix3d& initial, int max_iterations, double tolerance) {
+namespace {
+
+// Kabsch: the rotation minimising sum |R z_i + t - y_match(i)|^2, det = +1.
+void kabsch_step(const std::vector<Vec3>& z, const std::vector<Vec3>& y,
+                 const std::vector<int>& match, IcpResult& r) {
+    const std::size_t n = z.size();
+    Vec3 mean_z = Vec3::Zero(), mean_y = Vec3::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+        mean_z += z[i];
+        mean_y += y[match[i]];
+    }
+    mean_z /= static_cast<double>(n);
+    mean_y /= static_cast<double>(n);
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) h += (z[i] - mean_z) * (y[match[i]] - mean_y).transpose();
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1.0;
+    r.rotation = svd.matrixV() * d * svd.matrixU().transpose();
+    r.translation = mean_y - r.rotation * mean_z;
+}
+
+// Point-to-plane (Chen & Medioni): minimise sum ((p_i + w x p_i + v - y_i) . n_i)^2 over the
+// small rotation w and translation v, p_i = R z_i + t; then R <- exp(w) R, t <- exp(w) t + v.
+// A tiny ridge keeps directions the surface does not constrain (a sphere's rotations, a
+// plane's sliding) where they are instead of letting them run off.
+void point_to_plane_step(const std::vector<Vec3>& z, const std::vector<Vec3>& y,
+                         const std::vector<Vec3>& normals, const std::vector<int>& match,
+                         IcpResult& r) {
+    Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    for (std::size_t i = 0; i < z.size(); ++i) {
+        const Vec3 p = r.rotation * z[i] + r.translation;
+        const Vec3& n = normals[match[i]];
+        Eigen::Matrix<double, 6, 1> j;
+        j << p.cross(n), n;
+        const double residual = (p - y[match[i]]).dot(n);
+        a += j * j.transpose();
+        b -= residual * j;
+    }
+    a.diagonal().array() += 1e-9 * a.trace() + 1e-12;
+    const Eigen::Matrix<double, 6, 1> x = a.ldlt().solve(b);
+    const Vec3 w = x.head<3>();
+    const double angle = w.norm();
+    const Eigen::Matrix3d step =
+        angle > 0 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
+                  : Eigen::Matrix3d::Identity();
+    r.rotation = step * r.rotation;
+    r.translation = step * r.translation + x.tail<3>();
+    // Re-orthonormalise against drift.
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(r.rotation, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    r.rotation = svd.matrixU() * svd.matrixV().transpose();
+}
+
+}  // namespace
+
+IcpResult run_icp(const PointTree& source, const PointTree& target, const IcpResult& start,
+                  int max_iterations, double tolerance, IcpMetric metric) {
+    ST_ASSERT(metric != IcpMetric::point_to_plane ||
+                  source.normals().size() == source.points().size(),
+              "point-to-plane ICP needs a normal per source sample");
     IcpResult result;
-    result.rotation = initial;
+    result.rotation = start.rotation;
+    result.translation = start.translation;
     const auto& z = target.points();
     const auto& y = source.points();
     const std::size_t n = z.size();
@@ -87,22 +152,10 @@ IcpResult run_icp(const PointTree& source, const PointTree& target,
             break;
         }
         previous_rms = rms;
-
-        // Kabsch: the rotation minimising sum |R z_i + t - y_match(i)|^2, det = +1.
-        Vec3 mean_z = Vec3::Zero(), mean_y = Vec3::Zero();
-        for (std::size_t i = 0; i < n; ++i) {
-            mean_z += z[i];
-            mean_y += y[match[i]];
-        }
-        mean_z /= static_cast<double>(n);
-        mean_y /= static_cast<double>(n);
-        Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-        for (std::size_t i = 0; i < n; ++i) h += (z[i] - mean_z) * (y[match[i]] - mean_y).transpose();
-        Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-        Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-        if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1.0;
-        result.rotation = svd.matrixV() * d * svd.matrixU().transpose();
-        result.translation = mean_y - result.rotation * mean_z;
+        if (metric == IcpMetric::point_to_point)
+            kabsch_step(z, y, match, result);
+        else
+            point_to_plane_step(z, y, source.normals(), match, result);
         result.iterations = it + 1;
     }
     result.hit_limit = max_iterations > 0 && !converged;

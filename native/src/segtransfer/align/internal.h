@@ -32,10 +32,18 @@ Frame compute_frame(const Mesh& mesh, const std::string& which);
 //! Throws InputError when a triangle refers to a vertex that does not exist.
 void check_triangle_indices(const Mesh& mesh, const std::string& which);
 
-//! kd-tree over a fixed point set (nanoflann).
+//! Area-uniform surface samples with the unit normal of the triangle each lies on.
+struct Samples {
+    std::vector<Vec3> points;
+    std::vector<Vec3> normals;
+};
+//! The sampler behind sample_surface(), keeping normals.
+Samples sample_surface_with_normals(const Mesh& mesh, int count, int seed);
+
+//! kd-tree over a fixed point set (nanoflann), with an optional normal per point.
 class PointTree {
 public:
-    explicit PointTree(std::vector<Vec3> points);
+    explicit PointTree(Samples samples);
     ~PointTree();
     PointTree(const PointTree&) = delete;
     PointTree& operator=(const PointTree&) = delete;
@@ -43,6 +51,7 @@ public:
     //! Index of the nearest point; `distance2` receives the squared distance.
     int nearest(const Vec3& query, double& distance2) const;
     const std::vector<Vec3>& points() const;
+    const std::vector<Vec3>& normals() const;
 
 private:
     struct Impl;
@@ -58,10 +67,15 @@ struct IcpResult {
     bool hit_limit = false;  //!< stopped by the iteration bound, not by the tolerance
 };
 
-//! Point-to-point ICP (nearest sample correspondences, Kabsch update) from `initial`, then the
-//! symmetric chamfer distance between the two sample sets.
-IcpResult run_icp(const PointTree& source, const PointTree& target,
-                  const Eigen::Matrix3d& initial, int max_iterations, double tolerance);
+enum class IcpMetric {
+    point_to_point,  //!< Kabsch on nearest samples: wide basin, linear convergence
+    point_to_plane,  //!< linearised point-to-plane on the source normals: fast near a solution
+};
+
+//! ICP from (rotation, translation) of `start` with nearest-sample correspondences, then the
+//! symmetric chamfer distance between the two sample sets. point_to_plane needs source normals.
+IcpResult run_icp(const PointTree& source, const PointTree& target, const IcpResult& start,
+                  int max_iterations, double tolerance, IcpMetric metric);
 
 //! Symmetric chamfer distance of the sample sets under y = rotation * z + translation.
 double chamfer_distance(const PointTree& source, const PointTree& target,

@@ -7,6 +7,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -33,12 +34,36 @@ void check_options(const AlignOptions& options) {
                          std::to_string(options.icp_iterations));
     if (!(options.icp_tolerance >= 0.0))
         throw InputError("option 'align.icp_tolerance' must not be negative");
+    if (options.coarse_samples < 1)
+        throw InputError("option 'align.coarse_samples' must be at least 1, got " +
+                         std::to_string(options.coarse_samples));
+    if (options.refine_candidates < 1 || options.refine_candidates > 24)
+        throw InputError("option 'align.refine_candidates' must be in 1..24, got " +
+                         std::to_string(options.refine_candidates));
 }
 
-std::vector<Vec3> samples_in_frame(const Mesh& mesh, const Frame& frame, const AlignOptions& o) {
-    std::vector<Vec3> samples = sample_surface(mesh, o.samples, o.seed);
-    for (Vec3& s : samples) s = frame.to_frame(s);
+// Screening the 24 rotations needs only a rough fit: a loose tolerance and a short bound.
+constexpr int kScreenIterations = 15;
+constexpr double kScreenTolerance = 1e-4;
+
+align_detail::Samples samples_in_frame(const Mesh& mesh, const Frame& frame,
+                                       const AlignOptions& o) {
+    align_detail::Samples samples = align_detail::sample_surface_with_normals(mesh, o.samples, o.seed);
+    for (Vec3& p : samples.points) p = frame.to_frame(p);
+    for (Vec3& n : samples.normals) n = frame.axes.transpose() * n;
     return samples;
+}
+
+// Every k-th sample: the samples are stratified along the area CDF, so this is still spread
+// over the whole surface.
+align_detail::Samples coarse_subset(const align_detail::Samples& all, int count) {
+    const std::size_t stride = std::max<std::size_t>(1, all.points.size() / std::max(count, 1));
+    align_detail::Samples out;
+    for (std::size_t i = 0; i < all.points.size(); i += stride) {
+        out.points.push_back(all.points[i]);
+        out.normals.push_back(all.normals[i]);
+    }
+    return out;
 }
 
 }  // namespace
@@ -50,6 +75,7 @@ struct NearestSource::Impl {
     std::vector<int> labels;                    // per source triangle
     Frame frame;
     std::unique_ptr<PointTree> samples;         // in the source's normalised frame
+    std::unique_ptr<PointTree> coarse;          // every k-th of them, for screening
     std::unique_ptr<SurfaceIndex> labelled;     // labelled triangles, source coordinates
 };
 
@@ -67,7 +93,9 @@ NearestSource::NearestSource(const Mesh& source, const std::vector<int>& triangl
     m.positions = source.positions;
     m.triangles = source.triangles;
     m.labels = triangle_labels;
-    m.samples = std::make_unique<PointTree>(samples_in_frame(source, m.frame, options));
+    align_detail::Samples samples = samples_in_frame(source, m.frame, options);
+    m.coarse = std::make_unique<PointTree>(coarse_subset(samples, options.coarse_samples));
+    m.samples = std::make_unique<PointTree>(std::move(samples));
 
     // Unlabelled triangles stay out of the closest-point structure, so a target face near one
     // takes the nearest labelled part instead of "unassigned".
@@ -87,23 +115,48 @@ RigidAlignment NearestSource::align(const Mesh& target, const Progress& progress
     progress.check();
     const Impl& m = *impl_;
     const Frame frame = align_detail::compute_frame(target, "target");
-    const PointTree target_samples(samples_in_frame(target, frame, m.options));
+    align_detail::Samples samples = samples_in_frame(target, frame, m.options);
+    const PointTree target_coarse(coarse_subset(samples, m.options.coarse_samples));
+    const PointTree target_samples(std::move(samples));
 
-    // Every candidate is independent; the caller may run targets in parallel too, and TBB
-    // composes the two levels on one pool. Cancellation is polled per candidate.
+    // 1. Screen all 24 rotations with point-to-point ICP (wide basin) on the coarse samples.
+    // 2. Refine the best few with point-to-plane ICP (fast local convergence) on all samples.
+    // The candidates are independent; the caller may run targets in parallel too, and TBB
+    // composes both levels on one pool. Cancellation is polled per candidate.
     const auto& rotations = axis_rotations();
-    std::array<IcpResult, 24> results;
+    const int screen_iterations = std::min(m.options.icp_iterations, kScreenIterations);
+    const double screen_tolerance = std::max(m.options.icp_tolerance, kScreenTolerance);
+    std::array<IcpResult, 24> screened;
     tbb::parallel_for(0, 24, [&](int k) {
         if (progress.cancelled()) return;
-        results[k] = align_detail::run_icp(*m.samples, target_samples, rotations[k],
-                                           m.options.icp_iterations, m.options.icp_tolerance);
+        IcpResult start;
+        start.rotation = rotations[k];
+        screened[k] = align_detail::run_icp(*m.coarse, target_coarse, start, screen_iterations,
+                                            screen_tolerance, align_detail::IcpMetric::point_to_point);
+    });
+    progress.check();
+    std::array<int, 24> order;
+    for (int k = 0; k < 24; ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return screened[a].chamfer < screened[b].chamfer; });
+
+    const int refine = std::clamp(m.options.refine_candidates, 1, 24);
+    std::vector<IcpResult> refined(refine);
+    tbb::parallel_for(0, refine, [&](int i) {
+        if (progress.cancelled()) return;
+        refined[i] = align_detail::run_icp(*m.samples, target_samples, screened[order[i]],
+                                           m.options.icp_iterations, m.options.icp_tolerance,
+                                           align_detail::IcpMetric::point_to_plane);
     });
     progress.check();
 
-    int best = 0;  // smallest chamfer; ties go to the lower index (deterministic)
-    for (int k = 1; k < 24; ++k)
-        if (results[k].chamfer < results[best].chamfer) best = k;
-    const IcpResult& r = results[best];
+    int winner = 0;  // smallest chamfer; ties go to the lower rotation index (deterministic)
+    for (int i = 1; i < refine; ++i)
+        if (refined[i].chamfer < refined[winner].chamfer ||
+            (refined[i].chamfer == refined[winner].chamfer && order[i] < order[winner]))
+            winner = i;
+    const int best = order[winner];
+    const IcpResult& r = refined[winner];
 
     // Normalised frames: z = At^T (x_t - ct) / rt, y = R z + t, x_s = cs + rs As y.
     RigidAlignment alignment;

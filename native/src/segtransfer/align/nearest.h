@@ -21,9 +21,14 @@ struct AlignOptions {
     int icp_iterations = 30;     //!< ICP iterations per candidate rotation (bound)
     double icp_tolerance = 1e-6; //!< stop ICP when the RMS change (in normalised units) is below
     int seed = 1;                //!< sampling seed (results are deterministic)
+    int coarse_samples = 250;    //!< samples (a subset of `samples`) with which all 24 rotations
+                                 //!< are screened by point-to-point ICP and chamfer
+    int refine_candidates = 3;   //!< best screened rotations refined by point-to-plane ICP on
+                                 //!< all samples; 24 refines every rotation fully
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AlignOptions, samples, icp_iterations,
-                                                icp_tolerance, seed)
+                                                icp_tolerance, seed, coarse_samples,
+                                                refine_candidates)
 
 //! x_source = scale * rotation * x_target + translation.
 struct RigidAlignment {

@@ -1,3 +1,4 @@
+#include "segtransfer/align/internal.h"
 #include "segtransfer/align/nearest.h"
 #include "segtransfer/core/errors.h"
 
@@ -9,6 +10,12 @@
 namespace segtransfer {
 
 std::vector<Vec3> sample_surface(const Mesh& mesh, int count, int seed) {
+    return align_detail::sample_surface_with_normals(mesh, count, seed).points;
+}
+
+namespace align_detail {
+
+Samples sample_surface_with_normals(const Mesh& mesh, int count, int seed) {
     if (count <= 0) return {};
     std::vector<double> cdf(mesh.triangles.size());
     double total = 0.0;
@@ -24,8 +31,9 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, int count, int seed) {
     // every platform.
     std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
     auto uniform = [&rng] { return std::generate_canonical<double, 53>(rng); };
-    std::vector<Vec3> samples;
-    samples.reserve(count);
+    Samples samples;
+    samples.points.reserve(count);
+    samples.normals.reserve(count);
     for (int i = 0; i < count; ++i) {
         const double x = (i + uniform()) / count * total;
         const auto it = std::upper_bound(cdf.begin(), cdf.end(), x);
@@ -34,10 +42,13 @@ std::vector<Vec3> sample_surface(const Mesh& mesh, int count, int seed) {
         const auto& f = mesh.triangles[t];
         const double s = std::sqrt(uniform());
         const double r = uniform();
-        samples.push_back((1.0 - s) * mesh.positions[f[0]] + s * (1.0 - r) * mesh.positions[f[1]] +
-                          s * r * mesh.positions[f[2]]);
+        samples.points.push_back((1.0 - s) * mesh.positions[f[0]] +
+                                 s * (1.0 - r) * mesh.positions[f[1]] + s * r * mesh.positions[f[2]]);
+        samples.normals.push_back(triangle_normal(mesh, t));
     }
     return samples;
 }
+
+}  // namespace align_detail
 
 }  // namespace segtransfer
