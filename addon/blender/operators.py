@@ -1,7 +1,6 @@
 """Operators: transfer (modal with a worker thread in the GUI, synchronous in background or
 when called from Python) and save preset."""
 
-from __future__ import annotations
 
 import threading
 import time

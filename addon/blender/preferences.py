@@ -1,6 +1,5 @@
 """Add-on preferences: where user presets go, console detail, the native module's state."""
 
-from __future__ import annotations
 
 import bpy
 from bpy.props import BoolProperty, StringProperty

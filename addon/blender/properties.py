@@ -1,6 +1,5 @@
 """The panel's settings, stored on the scene (``scene.segtransfer``)."""
 
-from __future__ import annotations
 
 import bpy
 from bpy.props import BoolProperty, EnumProperty, IntProperty, StringProperty
