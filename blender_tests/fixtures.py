@@ -8,7 +8,6 @@ import bpy
 import numpy as np
 from mathutils import Euler, Matrix, Vector
 
-import segtransfer
 
 PART_NAMES = ["head", "belly", "left", "right"]
 
@@ -112,6 +111,8 @@ def world_arrays(obj):
 
 def native_labels(source, labels, targets, names=PART_NAMES, **kw):
     """What segtransfer.transfer gives when called directly on the same world-space data."""
+    import segtransfer
+
     src = segtransfer.Mesh(*world_arrays(source))
     meshes = [segtransfer.Mesh(*world_arrays(t)) for t in targets]
     out, report = segtransfer.transfer(src, labels, meshes, names=list(names),

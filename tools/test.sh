@@ -13,4 +13,9 @@ echo "== Python tests (pytest)"
 SEGTRANSFER_BIN="$PWD/build/release/bin" .venv/bin/python -m pytest -q \
   native/python/tests $( [ -d addon/tests ] && echo addon/tests ) || status=1
 
+echo "== Blender tests (blender_tests: Debian's Blender 3.4, then the bpy 5.0 module)"
+blender --background --factory-startup --python-exit-code 1 \
+  --python blender_tests/run_in_blender.py -- -q blender_tests || status=1
+.venv/bin/python -m pytest -p no:cacheprovider -q blender_tests || status=1
+
 exit $status

@@ -1,6 +1,6 @@
 """Finding the compiled ``segtransfer`` module, lazily, with a message when it is missing.
 
-Looked up in this order: an importable ``segtransfer`` (the extension's bundled wheel, or the
+Looked up in this order: ``$SEGTRANSFER_MODULE_DIR`` when set, an importable ``segtransfer`` (the extension's bundled wheel, or the
 project's venv), the copy bundled inside the add-on package (legacy zip), the build tree of a
 checkout (``<repo>/build/release/python``). A module built for another Python gives a message
 naming both versions instead of an ImportError at register time.
@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
+import os
 import sys
 from pathlib import Path
 
@@ -48,8 +49,13 @@ def load(addon_package: str, addon_dir: Path):
         return _cache["module"]
     errors: list[str] = []
     module = None
+    override = os.environ.get("SEGTRANSFER_MODULE_DIR")
+    if override:  # a build of the module to use instead (a folder holding segtransfer/)
+        if override not in sys.path:
+            sys.path.insert(0, override)
+        module = _try("segtransfer", errors)
     bundled = Path(addon_dir) / "segtransfer"
-    if (bundled / "__init__.py").is_file():
+    if module is None and (bundled / "__init__.py").is_file():
         module = _try(f"{addon_package}.segtransfer", errors)
     if module is None and importlib.util.find_spec("segtransfer") is not None:
         module = _try("segtransfer", errors)
