@@ -176,7 +176,8 @@ PartitionMetrics evaluate_partition_mean(const Mesh& mesh, const std::vector<int
 }
 
 double label_accuracy(const Mesh& mesh, const Labels& candidate, const Labels& truth) {
-    if (!candidate.has_names()) throw InputError("label accuracy needs part names in the candidate");
+    if (!candidate.has_names())
+        throw InputError("label accuracy needs part names in the candidate");
     if (!truth.has_names()) throw InputError("label accuracy needs part names in the truth");
     const auto check = [&](const Labels& l, const char* what) {
         if (static_cast<int>(l.ids.size()) != mesh.polygon_count)

@@ -40,8 +40,8 @@ struct MeshEdges {
     std::vector<double> lengths;               //!< edge -> Euclidean length
     std::vector<int> face_offsets;             //!< triangles of edge e: faces[face_offsets[e] ..
     std::vector<int> faces;                    //!<   face_offsets[e + 1]) (2 on a manifold edge)
-    std::vector<int> vertex_offsets;           //!< edges at vertex v: vertex_edges[vertex_offsets[v] ..
-    std::vector<int> vertex_edges;             //!<   vertex_offsets[v + 1])
+    std::vector<int> vertex_offsets;           //!< edges at vertex v: vertex_edges[
+    std::vector<int> vertex_edges;             //!<   vertex_offsets[v] .. vertex_offsets[v + 1])
 
     int edge_count() const { return static_cast<int>(vertices.size()); }
 };
