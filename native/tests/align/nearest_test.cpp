@@ -214,6 +214,35 @@ TEST(NearestSource, ClosestLabelledTriangleMatchesBruteForce) {
     }
 }
 
+TEST(NearestSource, TransferOfFarPointsMatchesBruteForce) {
+    // Target far from and unlike the source: transfer bounds each query by the previous
+    // answer, which must never change the label.
+    LabelledMesh l = l_shape(3);
+    NearestSource source(l.mesh, l.labels, AlignOptions{});
+    const Mesh target = icosphere(2);
+    RigidAlignment far;
+    far.scale = 3.0;
+    far.translation = Vec3(1.0, 5.0, -2.0);
+    Report report;
+    const auto got = source.transfer(target, far, Progress{}, report);
+    for (int t = 0; t < target.triangle_count(); ++t) {
+        const Vec3 p = 3.0 * triangle_centroid(target, t) + far.translation;
+        double best = std::numeric_limits<double>::infinity();
+        int label = -1;
+        for (int s = 0; s < l.mesh.triangle_count(); ++s) {
+            const auto& f = l.mesh.triangles[s];
+            const double d = (closest_point_on_triangle(p, l.mesh.positions[f[0]],
+                                                        l.mesh.positions[f[1]],
+                                                        l.mesh.positions[f[2]]) - p).norm();
+            if (d < best - 1e-12) {
+                best = d;
+                label = l.labels[s];
+            }
+        }
+        EXPECT_EQ(got[t], label) << "target triangle " << t;
+    }
+}
+
 TEST(NearestSource, AlignRecoversRotationScaleAndTranslation) {
     const LabelledMesh l = l_shape();
     NearestSource source(l.mesh, l.labels, AlignOptions{});

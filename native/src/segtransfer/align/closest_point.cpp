@@ -165,16 +165,25 @@ SurfaceIndex::SurfaceIndex(const std::vector<Vec3>& positions,
 
 SurfaceIndex::~SurfaceIndex() = default;
 
-SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& p) const {
+SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& p, int hint) const {
     QueryState state{impl_.get(), p, {}};
     state.hit.distance2 = std::numeric_limits<double>::infinity();
+    float radius = std::numeric_limits<float>::infinity();
+    if (hint >= 0) {
+        // An upper bound from the hint prunes the traversal for points far from the surface,
+        // where an unbounded query would open many BVH nodes before finding anything.
+        const auto& f = (*impl_->triangles)[hint];
+        const auto& x = *impl_->positions;
+        const Vec3 q = closest_point_on_triangle(p, x[f[0]], x[f[1]], x[f[2]]);
+        radius = static_cast<float>((q - p).norm()) * (1.0f + 1e-6f) + impl_->slack;
+    }
     RTCPointQuery query;
     const Vec3 local = p - impl_->origin;
     query.x = static_cast<float>(local.x());
     query.y = static_cast<float>(local.y());
     query.z = static_cast<float>(local.z());
     query.time = 0.0f;
-    query.radius = std::numeric_limits<float>::infinity();
+    query.radius = radius;
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
     rtcPointQuery(impl_->scene, &query, &context, closest_point_callback, &state);

@@ -97,8 +97,10 @@ public:
         Vec3 point = Vec3::Zero();    //!< closest point on it
         double distance2 = 0.0;       //!< squared distance to the query
     };
-    //! Closest indexed triangle to p. Thread-safe.
-    Hit closest(const Vec3& p) const;
+    //! Closest indexed triangle to p (ties: the lowest triangle index). `hint`, an indexed
+    //! triangle likely to be close (the previous query's answer), only bounds the search
+    //! and never changes the answer. Thread-safe.
+    Hit closest(const Vec3& p, int hint = -1) const;
 
     struct Impl;
 

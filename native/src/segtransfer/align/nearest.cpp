@@ -194,10 +194,14 @@ std::vector<int> NearestSource::transfer(const Mesh& target, const RigidAlignmen
     tbb::parallel_for(tbb::blocked_range<int>(0, target.triangle_count(), 1024),
                       [&](const tbb::blocked_range<int>& range) {
                           if (progress.cancelled()) return;
+                          // Neighbouring target triangles have nearby answers: the last
+                          // one bounds the next search.
+                          int hint = -1;
                           for (int t = range.begin(); t < range.end(); ++t) {
                               const Vec3 x = sr * triangle_centroid(target, t) +
                                              alignment.translation;
-                              labels[t] = m.labels[m.labelled->closest(x).triangle];
+                              hint = m.labelled->closest(x, hint).triangle;
+                              labels[t] = m.labels[hint];
                           }
                       });
     progress.check();
