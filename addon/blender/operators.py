@@ -99,20 +99,22 @@ class SEGTRANSFER_OT_transfer(bpy.types.Operator):
 
     def modal(self, context, event):
         job = self._job
-        if event.type == "ESC" and event.value == "PRESS" and not job.cancel_token.cancelled:
-            job.cancel_token.cancel()
-            last_run["esc"] = True
-            self._status(context, "SegTransfer: cancelling...")
-        if event.type != "TIMER" or event.timer is not self._timer:
+        if event.type == "ESC":
+            if event.value == "PRESS" and not job.cancel_token.cancelled:
+                job.cancel_token.cancel()
+                last_run["esc"] = True
+                self._status(context, "SegTransfer: cancelling...")
             return {"RUNNING_MODAL"}
+        if event.type != "TIMER":
+            return {"PASS_THROUGH"}  # the rest of Blender stays usable meanwhile
         with job.lock:
             fraction, text = job.progress
         context.window_manager.progress_update(int(fraction * 100))
-        n = len(job.targets)
-        current = min(int(fraction * n) + 1, n)
-        status = f"SegTransfer: target {current} of {n} ({fraction * 100:.0f}%) {text}  [Esc: cancel]"
-        if not last_run["progress"] or last_run["progress"][-1][1] != text:
+        status = (f"SegTransfer: {text or 'starting'} ({fraction * 100:.0f}%, "
+                  f"{len(job.targets)} targets)  Esc: cancel")
+        if not last_run["progress"] or last_run["progress"][-1] != (fraction, text):
             last_run["progress"].append((fraction, text))
+        last_run["status"] = status
         self._status(context, status)
         if self._thread.is_alive():
             return {"RUNNING_MODAL"}
