@@ -129,9 +129,9 @@ RigidAlignment NearestSource::align(const Mesh& target, const Progress& progress
     std::array<IcpResult, 24> screened;
     tbb::parallel_for(0, 24, [&](int k) {
         if (progress.cancelled()) return;
-        IcpResult start;
-        start.rotation = rotations[k];
-        screened[k] = align_detail::run_icp(*m.coarse, target_coarse, start, screen_iterations,
+        IcpResult initial;
+        initial.rotation = rotations[k];
+        screened[k] = align_detail::run_icp(*m.coarse, target_coarse, initial, screen_iterations,
                                             screen_tolerance, align_detail::IcpMetric::point_to_point);
     });
     progress.check();
