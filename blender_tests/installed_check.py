@@ -11,7 +11,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else sys.argv[1:]
-kind, zip_path, out_path = args
+kind, zip_path, out_path = args[:3]
+save_scene = args[3] if len(args) > 3 else None  # the scene before the transfer, for headless
 # the checkout's module must not be what the installed add-on finds
 sys.path[:] = [p for p in sys.path if not p.rstrip("/").endswith(os.path.join("build", "release", "python"))]
 sys.path.append(HERE)
@@ -34,6 +35,8 @@ src = blob("Source")
 set_parts(src, parts_by_position(src))
 target = blob("Target", segments=30, rings=14, location=(3, 0, 0))
 select(src, [target])
+if save_scene:
+    bpy.ops.wm.save_as_mainfile(filepath=save_scene, copy=True)
 result = bpy.ops.segtransfer.transfer()
 addon_module = [m for m in bpy.context.preferences.addons.keys() if "segtransfer" in m]
 native = sys.modules[addon_module[0] + ".core.native"]  # what the installed add-on loaded

@@ -37,13 +37,22 @@ def test_legacy_zip_installs_and_transfers_in_3_x(dist, tmp_path):
     out = tmp_path / "out.json"
     r = subprocess.run([bpy.app.binary_path, "--background", "--factory-startup",
                         "--python-exit-code", "1", "--python", os.path.join(HERE, "installed_check.py"),
-                        "--", "legacy", str(zip_path), str(out)],
+                        "--", "legacy", str(zip_path), str(out), str(tmp_path / "scene.blend")],
                        capture_output=True, text=True, env=_clean_env(tmp_path / "user"), timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
     data = json.loads(out.read_text())
     assert data["result"] == ["FINISHED"]
     assert len(data["groups"]) == 4
-    assert data["module_file"].startswith(str(tmp_path / "user" / "scripts" / "addons" / "segtransfer_addon"))
+    installed = tmp_path / "user" / "scripts" / "addons" / "segtransfer_addon"
+    assert data["module_file"].startswith(str(installed))
+    # the installed add-on's own headless.py, without the add-on enabled
+    r = subprocess.run([bpy.app.binary_path, "--background", "--factory-startup",
+                        str(tmp_path / "scene.blend"), "--python-exit-code", "1", "--python",
+                        str(installed / "headless.py"), "--", "--source", "Source", "--targets",
+                        "Target", "--report", str(tmp_path / "report.json")],
+                       capture_output=True, text=True, env=_clean_env(tmp_path / "user"), timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert json.loads((tmp_path / "report.json").read_text())["targets"][0]["ok"] is True
 
 
 @pytest.mark.skipif(IS_3X, reason="extensions need Blender 4.2+")
