@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <iterator>
 #include <string>
 
 using namespace segtransfer;
@@ -177,6 +178,11 @@ TEST(OffFiles, TruncatedFilesSayHowFarTheyGot) {
     cut += "# end of what was written\n\n\n\n\n\n\n\n\n\n\n\n\n\n\n";
     const std::string path = dir.write("mesh.off", cut);
     EXPECT_EQ(read_error(path), path + ": file ends after 10 of 12 vertices");
+    std::string whole = "OFF\n12 1 0\n";
+    for (int i = 0; i < 12; ++i) whole += "0.125 0.25 " + std::to_string(i) + "\n";
+    whole += "3 0 1 2\n";
+    const std::string cut_path = dir.write("cut.off", whole.substr(0, whole.find("0.125 0.25 10")));
+    EXPECT_EQ(read_error(cut_path), cut_path + ": file ends after 10 of 12 vertices");
     std::string faces = "OFF\n3 5 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 2 1\n";
     faces += std::string(40, ' ');
     const std::string path2 = dir.write("faces.off", faces);
@@ -188,6 +194,8 @@ TEST(OffFiles, GarbageCountsNeverAllocate) {
     const std::string path = dir.write("huge.off", "OFF\n2000000000 2000000000 0\n0 0 0\n");
     const std::string message = read_error(path);
     EXPECT_TRUE(contains(message, path + " line 2: header says 2000000000 vertices")) << message;
+    const std::string lying = dir.write("lying.off", "OFF\n100000000 100000000 0\n0 0 0\n");
+    EXPECT_EQ(read_error(lying), lying + ": file ends after 1 of 100000000 vertices");
     EXPECT_TRUE(contains(read_error(dir.write("big.off", "OFF\n99999999999999999999 1 0\n")), "line 2"));
 }
 
@@ -263,7 +271,7 @@ TEST(PlyFiles, GarbageCountsAreRefusedBeforeAllocating) {
     const std::string path = dir.write(
         "huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100000000\n"
                     "property double x\nproperty double y\nproperty double z\nend_header\nabc");
-    EXPECT_TRUE(contains(read_error(path), path + ": header counts need at least"));
+    EXPECT_EQ(read_error(path), path + ": binary data ends early (vertex 0 of 100000000)");
     // A garbage list count inside the data.
     std::string data = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
                        "property float y\nproperty float z\nelement face 1\n"
@@ -286,7 +294,7 @@ TEST(PlyFiles, AsciiAndItsErrors) {
     const std::string range = dir.write("r.ply", head + "0 0 0 1\n1 0 0 1\n0 1 0 1\n3 2 1 7\n");
     EXPECT_EQ(read_error(range),
               range + " line 14: face 0 has vertex index 7 out of range (file has 3 vertices)");
-    const std::string ends = dir.write("e.ply", head + "0 0 0 1\n1 0 0 1\n" + std::string(20, '\n'));
+    const std::string ends = dir.write("e.ply", head + "0 0 0 1\n1 0 0 1\n");
     EXPECT_TRUE(contains(read_error(ends), ends + ": file ends after 2 of 3 vertex lines"));
     const std::string bad_type = dir.write("t.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty fancy x\nend_header\n");
     EXPECT_EQ(read_error(bad_type), bad_type + " line 4: unknown property type 'fancy'");
@@ -347,4 +355,29 @@ TEST(MeshFiles, EveryBenchmarkMeshReadsAndPassesIntake) {
     }
     EXPECT_GT(count, 0);
     EXPECT_LE(with_zero_area, 5);
+}
+
+TEST(MeshFiles, EveryTruncationIsAnIoErrorOrAValidPrefix) {
+    TempDir dir;
+    const PolygonSoup soup = mixed_soup();
+    std::vector<std::pair<std::string, std::string>> files;
+    for (const char* name : {"t.off", "t.obj", "t.ply"}) {
+        write_mesh_file(dir.file(name), soup);
+        std::ifstream in(dir.file(name), std::ios::binary);
+        files.push_back({name, std::string(std::istreambuf_iterator<char>(in), {})});
+    }
+    files.push_back({"b.ply", binary_ply(false, 2)});
+    // Every third cut, shifted per file, keeps the test fast while covering every kind of spot.
+    std::size_t shift = 0;
+    for (const auto& [name, bytes] : files)
+        for (std::size_t n = shift++ % 3; n < bytes.size(); n += 3) {
+            const std::string path = dir.write(name, bytes.substr(0, n));
+            try {
+                read_mesh_file(path);
+            } catch (const IoError& e) {
+                EXPECT_TRUE(contains(e.what(), path)) << e.what();
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << name << " cut at " << n << ": " << e.what();
+            }
+        }
 }

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <sstream>
 #include <string>
 
 namespace segtransfer {
@@ -78,7 +77,7 @@ void check_positions(const PolygonSoup& soup) {
         for (int k = 0; k < 3; ++k)
             if (!std::isfinite(soup.positions[v][k]))
                 throw InputError("vertex " + std::to_string(v) + " has a non-finite coordinate (" +
-                                 axes[k] + " = " + describe_non_finite(soup.positions[v][k]) + ")");
+                                 describe_non_finite(soup.positions[v][k]) + " in " + axes[k] + ")");
 }
 
 // Checks the polygon's corner count, index ranges and repeats; throws naming the face.
@@ -158,7 +157,6 @@ void analyse_topology(Mesh& mesh, const IntakeOptions& options, Report& report) 
 
     DisjointSets fans(3 * static_cast<std::size_t>(nt));
     std::vector<std::array<int, 2>> boundary;  // boundary edges (lo, hi)
-    int edge_count = 0;
     std::vector<int> edge_lo;  // the lower vertex of each edge, for per-component counts
     edge_lo.reserve(static_cast<std::size_t>(nt) * 3 / 2 + 16);
     WarningSink nm_edges(report, "non_manifold_edge", "non-manifold edges");
@@ -169,7 +167,6 @@ void analyse_topology(Mesh& mesh, const IntakeOptions& options, Report& report) 
             int e = s + 1;
             while (e < offset[lo + 1] && static_cast<int>(bucket[e] >> 32) == hi) ++e;
             const int count = e - s;
-            ++edge_count;
             edge_lo.push_back(lo);
             const int h0 = static_cast<int>(bucket[s] & 0xffffffffu);
             if (count == 1) {
@@ -293,7 +290,6 @@ void analyse_topology(Mesh& mesh, const IntakeOptions& options, Report& report) 
     stats.isolated_vertices = nv - static_cast<int>(std::count(used.begin(), used.end(), 1));
     stats.closed = boundary.empty();
     stats.manifold = nm_edges.count() == 0 && nm_vertices.count() == 0;
-    (void)edge_count;
 }
 
 }  // namespace
@@ -346,14 +342,12 @@ Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Repo
             continue;
         }
         if (n > 3) mesh.stats.is_triangle_input = false;
-        const std::size_t before = mesh.triangles.size();
         if (!triangulate_polygon(soup.positions, c, n, mesh.triangles))
             fallback.add("face " + std::to_string(f) + " (" + std::to_string(n) +
                              " corners) is not a simple polygon in its best-fit plane; its "
                              "triangles may overlap",
                          "face " + std::to_string(f));
         mesh.triangle_polygon.resize(mesh.triangles.size(), f);
-        (void)before;
     }
     if (at != soup.indices.size())
         throw InputError("face sizes add up to " + std::to_string(at) + " corners but there are " +

@@ -102,25 +102,26 @@ PolygonSoup read_off(const std::string& path, const std::string& data) {
         count_line = lines.number();
     }
     const long long nv = counts[0], nf = counts[1];
-    // Every vertex line needs at least 6 bytes ("0 0 0\n") and every face line 2: a count that
-    // cannot fit is garbage, refused before anything is allocated for it.
-    if (nv > INT32_MAX / 4 || nf > INT32_MAX / 4 ||
-        nv * 6 + nf * 2 > static_cast<long long>(lines.remaining()) + 1)
+    if (nv > INT32_MAX / 4 || nf > INT32_MAX / 4)
         io_fail_line(path, count_line,
                      "header says " + str(nv) + " vertices and " + str(nf) +
-                         " faces, more than the " + str(static_cast<long long>(lines.remaining())) +
-                         " bytes that follow can hold");
-
+                         " faces, more than segtransfer reads");
+    // A vertex line takes at least 6 bytes ("0 0 0\n"), a face line 8: memory is reserved for
+    // no more than what the rest of the file can hold, so a garbage count allocates nothing
+    // and ends in "file ends after ...".
+    const std::size_t rest = lines.remaining();
     PolygonSoup soup;
-    soup.positions.resize(static_cast<std::size_t>(nv));
+    soup.positions.reserve(std::min<std::size_t>(static_cast<std::size_t>(nv), rest / 6 + 1));
     for (long long v = 0; v < nv; ++v) {
         if (!next_content_line(lines, line))
             io_fail(path, "file ends after " + str(v) + " of " + str(nv) + " vertices");
         Tokens tokens(line);
-        read_coordinates(path, lines.number(), tokens, soup.positions[v]);
+        Vec3 p;
+        read_coordinates(path, lines.number(), tokens, p);
+        soup.positions.push_back(p);
     }
-    soup.sizes.reserve(static_cast<std::size_t>(nf));
-    soup.indices.reserve(static_cast<std::size_t>(nf) * 3);
+    soup.sizes.reserve(std::min<std::size_t>(static_cast<std::size_t>(nf), rest / 8 + 1));
+    soup.indices.reserve(soup.sizes.capacity() * 3);
     for (long long f = 0; f < nf; ++f) {
         if (!next_content_line(lines, line))
             io_fail(path, "file ends after " + str(f) + " of " + str(nf) + " faces");
@@ -409,23 +410,13 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
 
     const std::size_t body_start = lines.position();
     const std::size_t body_size = data.size() - body_start;
-    // A count the remaining bytes cannot hold is refused before anything is allocated.
-    {
-        long double needed = 0;
-        for (const PlyElement& e : elements) {
-            long double per = 0;
-            for (const PlyProperty& p : e.properties)
-                per += format == Format::ascii ? 2 : ply_size(p.is_list ? p.count_type : p.type);
-            needed += per * static_cast<long double>(e.count);
-        }
-        if (needed > static_cast<long double>(body_size) + 1)
-            io_fail(path, "header counts need at least " + str(static_cast<long long>(needed)) +
-                              " bytes of data but only " + str(static_cast<long long>(body_size)) +
-                              " follow");
-    }
-
+    // Memory is reserved for no more elements than the remaining bytes can hold (at least one
+    // byte per value), so a garbage count allocates nothing and ends in "data ends early".
+    auto capped = [&](long long count) {
+        return std::min<std::size_t>(static_cast<std::size_t>(count), body_size + 1);
+    };
     PolygonSoup soup;
-    soup.positions.resize(static_cast<std::size_t>(nv));
+    soup.positions.reserve(capped(nv));
     auto is_corner_list = [](const PlyElement& e, const PlyProperty& p) {
         return e.name == "face" && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index");
     };
@@ -453,12 +444,13 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
         detail::require_text(path, std::string_view(data).substr(body_start), "PLY");
         LineScanner body(std::string_view(data).substr(body_start));
         for (const PlyElement& e : elements) {
-            if (e.name == "face") soup.sizes.reserve(static_cast<std::size_t>(e.count));
+            if (e.name == "face") soup.sizes.reserve(capped(e.count));
             for (long long i = 0; i < e.count; ++i) {
                 if (!next_content_line(body, line))
                     io_fail(path, "file ends after " + str(i) + " of " + str(e.count) + " " +
                                       e.name + " lines");
                 const long ln = header_lines + body.number();
+                if (e.name == "vertex") soup.positions.emplace_back(0, 0, 0);
                 Tokens tokens(line);
                 const int available = tokens.count_rest();
                 int used = 0;
@@ -477,7 +469,7 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
                     if (!p.is_list) {
                         if (e.name == "vertex" && p.name.size() == 1 && p.name[0] >= 'x' &&
                             p.name[0] <= 'z')
-                            soup.positions[i][p.name[0] - 'x'] = x;
+                            soup.positions.back()[p.name[0] - 'x'] = x;
                         continue;
                     }
                     if (x < 0 || x != static_cast<long long>(x) || x > available)
@@ -502,21 +494,22 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
                         reinterpret_cast<const unsigned char*>(data.data()) + data.size(), swap);
     for (const PlyElement& e : elements) {
         if (e.name == "face") {
-            soup.sizes.reserve(static_cast<std::size_t>(e.count));
-            soup.indices.reserve(static_cast<std::size_t>(e.count) * 3);
+            soup.sizes.reserve(capped(e.count));
+            soup.indices.reserve(capped(e.count * 3));
         }
         auto ends_early = [&](long long i) {
             io_fail(path, "binary data ends early (" + e.name + " " + str(i) + " of " +
                               str(e.count) + ")");
         };
         for (long long i = 0; i < e.count; ++i) {
+            if (e.name == "vertex") soup.positions.emplace_back(0, 0, 0);
             for (const PlyProperty& p : e.properties) {
                 double x = 0;
                 if (!cursor.read(p.is_list ? p.count_type : p.type, x)) ends_early(i);
                 if (!p.is_list) {
                     if (e.name == "vertex" && p.name.size() == 1 && p.name[0] >= 'x' &&
                         p.name[0] <= 'z')
-                        soup.positions[i][p.name[0] - 'x'] = x;
+                        soup.positions.back()[p.name[0] - 'x'] = x;
                     continue;
                 }
                 if (x < 0) io_fail(path, e.name + " " + str(i) + " has a negative list count");

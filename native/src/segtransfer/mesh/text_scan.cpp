@@ -1,5 +1,7 @@
 #include "segtransfer/mesh/text_scan.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
