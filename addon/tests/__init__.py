@@ -1,0 +1,1 @@
+"""Plain pytest for addon/core (no Blender needed)."""
