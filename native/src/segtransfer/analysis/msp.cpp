@@ -53,6 +53,7 @@ struct Walk {
     double length;   // from v to x
     double lat, h;   // x in the slice plane: lateral offset and depth below v
     double depth;    // nearest crossing of the inward normal line so far
+    double inscribed;  // radius of the largest disc on the inward normal touching v so far
     int direction;   // which plane
     int back_at;     // ring triangle where it closed (when closed)
     int steps;       // triangles crossed
@@ -88,6 +89,7 @@ public:
             w.lat = plane.lateral.dot(w.x - p);
             w.h = -n.dot(w.x - p);
             w.depth = kInf;
+            w.inscribed = kInf;
             w.direction = direction;
             w.back_at = t;  // the ring triangle it started from (used to pair up loops)
             w.steps = 0;
@@ -97,8 +99,12 @@ public:
     }
 
     // Advances the walk until it closes at v, runs into a hole, or is longer than `limit`.
-    // `steps` counts triangle steps (the caller bounds the total).
-    void advance(int v, const Plane& plane, Walk& w, double limit, long& steps) const {
+    // `steps` counts triangle steps (the caller bounds the total). When measuring, also
+    // follows the depth along the inward normal and the inscribed disc (contour points nearer
+    // to v than sqrt(near2) do not limit the disc, so that surface noise at v does not).
+    template <bool Measure>
+    void advance(int v, const Plane& plane, Walk& w, double limit, long& steps,
+                 double near2 = 0.0) const {
         const Vec3& p = mesh_.positions[v];
         const Vec3& n = topo_.vertex_normals[v];
         while (w.length <= limit) {
@@ -140,14 +146,21 @@ public:
             w.t = tn;
             const Vec3 y = cut_point(mesh_.positions[w.va], mesh_.positions[c], w.sa, sc);
             w.length += (y - w.x).norm();
-            const double lat = plane.lateral.dot(y - p);
-            const double h = -n.dot(y - p);
-            if ((w.lat >= 0.0) != (lat >= 0.0)) {
-                const double denom = w.lat - lat;
-                const double hc = denom != 0.0 ? w.h + (h - w.h) * w.lat / denom : h;
-                if (hc > 0.0) w.depth = std::min(w.depth, hc);
+            if constexpr (Measure) {
+                const double lat = plane.lateral.dot(y - p);
+                const double h = -n.dot(y - p);
+                if ((w.lat >= 0.0) != (lat >= 0.0)) {
+                    const double denom = w.lat - lat;
+                    const double hc = denom != 0.0 ? w.h + (h - w.h) * w.lat / denom : h;
+                    if (hc > 0.0) w.depth = std::min(w.depth, hc);
+                }
+                // The disc centred at depth rho on the inward normal through v holds the point
+                // (lat, h) iff lat^2 + (h - rho)^2 <= rho^2, i.e. rho >= (lat^2 + h^2) / 2h.
+                const double d2 = lat * lat + h * h;
+                if (h > 0.0 && d2 >= near2) w.inscribed = std::min(w.inscribed, 0.5 * d2 / h);
+                w.lat = lat, w.h = h;
             }
-            w.x = y, w.lat = lat, w.h = h;
+            w.x = y;
         }
     }
 
@@ -157,6 +170,7 @@ public:
     struct Best {
         double perimeter = kInf;
         double depth = kInf;
+        double inscribed = kInf;
         int direction = -1;
         bool open = false;
         bool bound_hit = false;
@@ -196,10 +210,9 @@ public:
             bool running = false;
             for (Walk& w : walks) {
                 if (w.status != Walk::Running) continue;
-                advance(v, planes[w.direction], w, cap, steps);
+                advance<false>(v, planes[w.direction], w, cap, steps);
                 if (w.status == Walk::Closed && w.length < best.perimeter) {
                     best.perimeter = w.length;
-                    best.depth = w.depth;
                     best.direction = w.direction;
                 } else if (w.status == Walk::Open) {
                     best.open = true;
@@ -209,6 +222,25 @@ public:
             }
             if (!running || best.perimeter <= limit || give_up_after <= limit) break;
             limit *= 1.5;
+        }
+        // Trace the winning plane again, measuring its depth and inscribed disc.
+        if (best.direction >= 0) {
+            const double r = best.perimeter / (2.0 * M_PI);
+            const double near = 0.25 * r;
+            std::vector<Walk> again;
+            start(v, planes[best.direction], best.direction, again);
+            const bool twins = again.size() <= 2;
+            for (Walk& w : again) {
+                if (twins && std::isfinite(best.inscribed)) break;
+                advance<true>(v, planes[best.direction], w, best.perimeter * (1.0 + 1e-9), steps,
+                              near * near);
+                if (w.status == Walk::Closed && w.length <= best.perimeter * (1.0 + 1e-9) &&
+                    w.inscribed <= best.inscribed) {
+                    best.depth = w.depth;
+                    best.inscribed = w.inscribed;
+                }
+            }
+            if (!std::isfinite(best.inscribed)) best.inscribed = r;
         }
         best.bound_hit = bound_hit_;
         best.steps = steps;
@@ -233,6 +265,7 @@ SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, cons
     const auto best = tracer.shortest(v, planes, give_up_after, walks);
     out.perimeter = best.perimeter;
     out.depth = best.depth;
+    out.inscribed = best.inscribed;
     out.open = best.open;
     out.steps = best.steps;
     return out;
@@ -245,6 +278,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
     MspValues out;
     out.perimeter.assign(nv, kInf);
     out.depth.assign(nv, kInf);
+    out.inscribed.assign(nv, kInf);
     out.plane_normal.assign(nv, Vec3::Zero());
     std::vector<char> open(nv, 0);
     std::atomic<bool> cancelled{false};
@@ -283,6 +317,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
             if (best.direction >= 0) {
                 out.perimeter[v] = best.perimeter;
                 out.depth[v] = best.depth;
+                out.inscribed[v] = best.inscribed;
                 out.plane_normal[v] = planes[best.direction].d;
             }
         }
@@ -342,6 +377,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
                 }
             }
             if (cnt > 0) out.perimeter[v] = sum / cnt;
+            out.inscribed[v] = out.perimeter[v] / (2.0 * M_PI);
             known[v] = 1;
         }
         std::vector<double> component_area(topo.component_count, 0.0);
@@ -350,6 +386,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
         for (int v : unresolved)
             if (!std::isfinite(out.perimeter[v])) {
                 out.perimeter[v] = 2.0 * M_PI * std::sqrt(component_area[topo.vertex_component[v]] / (4.0 * M_PI));
+                out.inscribed[v] = out.perimeter[v] / (2.0 * M_PI);
                 ++fallback;
             }
         report.warn("msp_unresolved",

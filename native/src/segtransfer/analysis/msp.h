@@ -21,6 +21,10 @@ struct SliceContour {
     //! Distance from v along its inward normal to the far side of the same contour (the
     //! local thickness in that slice); +inf when the inward line leaves the contour unmet.
     double depth = std::numeric_limits<double>::infinity();
+    //! Radius of the largest disc in the slice plane whose centre is on v's inward normal and
+    //! whose circle passes through v (contour points within a quarter of the MSP radius of v
+    //! ignored): the local thickness where the MSP slice is much longer than thick (tips, plates).
+    double inscribed = std::numeric_limits<double>::infinity();
     bool open = false;  //!< the contour ran into a hole (boundary or non-manifold edge)
     long steps = 0;     //!< triangles crossed while tracing
 };
@@ -35,6 +39,7 @@ SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, cons
 struct MspValues {
     std::vector<double> perimeter;    //!< MSP (mesh units); see compute_msp for unresolved vertices
     std::vector<double> depth;        //!< inward thickness in the minimum slice (+inf: not found)
+    std::vector<double> inscribed;    //!< inscribed disc radius in the minimum slice (see SliceContour)
     std::vector<Vec3> plane_normal;   //!< normal of the minimum slice plane (zero if unresolved)
     int open_vertices = 0;            //!< vertices where some slice ran into a hole
     int unresolved_vertices = 0;      //!< vertices without any closed slice (value filled in)

@@ -41,6 +41,7 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
         MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report);
         out.msp = std::move(msp.perimeter);
         out.msp_depth = std::move(msp.depth);
+        out.msp_inscribed = std::move(msp.inscribed);
         report.set_counter("analysis.msp_open_vertices", msp.open_vertices);
         report.set_counter("analysis.msp_unresolved_vertices", msp.unresolved_vertices);
         report.set_counter("analysis.msp_steps", static_cast<double>(msp.steps));

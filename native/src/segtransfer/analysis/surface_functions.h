@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -27,6 +28,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_direction
 struct SurfaceFunctions {
     std::vector<double> msp;           //!< minimum slice perimeter, mesh units (3.1)
     std::vector<double> msp_depth;     //!< inward thickness in the minimum slice (+inf: none)
+    std::vector<double> msp_inscribed; //!< inscribed disc radius of the minimum slice (msp.h)
     std::vector<double> msp_gradient;  //!< MSP gradient magnitude, dimensionless (3.2)
     std::vector<double> agd;           //!< average geodesic distance normalised to [0, 1]
     std::vector<double> agd_raw;       //!< the same in mesh units
@@ -38,6 +40,9 @@ struct SurfaceFunctions {
 
     //! Radius of the circle whose perimeter is the MSP of v.
     double msp_radius(int v) const { return msp[v] / (2.0 * M_PI); }
+    //! The MSP radius, capped by the slice's inscribed disc where the minimum slice is much
+    //! longer than thick (at tips and on flat parts): how far v is from the skeleton.
+    double local_radius(int v) const { return std::min(msp_radius(v), msp_inscribed[v]); }
 };
 
 //! Computes every function. Report: seconds under "analysis.topology", "analysis.msp",

@@ -1,0 +1,66 @@
+#include "analysis/test_shapes.h"
+#include "skeleton/skeleton_checks.h"
+
+#include "fixtures/shapes.h"
+#include "segtransfer/analysis/surface_functions.h"
+#include "segtransfer/core/errors.h"
+#include "segtransfer/skeleton/skeleton.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace segtransfer;
+
+namespace {
+
+struct Result {
+    SurfaceFunctions f;
+    Skeleton s;
+    Report report;
+};
+
+Result run(const Mesh& m, const SkeletonOptions& options = {}) {
+    Result r;
+    r.f = analyse_surface(m, AnalysisOptions{}, Progress(), r.report);
+    r.s = extract_skeleton(m, r.f, options, Progress(), r.report);
+    return r;
+}
+
+}  // namespace
+
+TEST(Skeleton, CapsuleIsOneChainAlongTheAxis) {
+    const Mesh m = test::capsule(0.5, 3.0, 48);
+    const Result r = run(m);
+    const test::SkeletonSummary sum = test::summarise(r.s);
+    EXPECT_EQ(sum.terminals, 2);
+    EXPECT_EQ(sum.junctions, 0);
+    EXPECT_EQ(sum.loops, 0);
+    EXPECT_EQ(r.s.component_count(), 1);
+    EXPECT_TRUE(test::every_vertex_owned_once(r.s, m.vertex_count()));
+    for (const auto& n : r.s.nodes) {
+        EXPECT_LT(std::hypot(n.position.x(), n.position.y()), 0.1) << n.position.transpose();
+        EXPECT_NEAR(n.radius, 0.5, 0.2);
+    }
+    double lo = 1e9, hi = -1e9;
+    for (int n = 0; n < r.s.node_count(); ++n)
+        if (r.s.is_terminal(n)) lo = std::min(lo, r.s.nodes[n].position.z()), hi = std::max(hi, r.s.nodes[n].position.z());
+    EXPECT_LT(lo, -2.5);
+    EXPECT_GT(hi, 2.5);
+}
+
+TEST(Skeleton, BipedTerminalsAreItsExtremities) {
+    fixtures::ShapeParams p;
+    p.target_faces = 20000;
+    const fixtures::Shape shape = fixtures::make_shape(p);
+    const Mesh m = fixtures::to_mesh(shape);
+    const Result r = run(m);
+    const test::ShapeCheck c = test::check_against_shape(r.s, r.f, m, shape);
+    std::printf("%s\n", c.text.c_str());
+    EXPECT_EQ(r.s.component_count(), 1);
+    EXPECT_TRUE(test::every_vertex_owned_once(r.s, m.vertex_count()));
+    EXPECT_EQ(c.extremities_without_terminal, 0) << c.text;
+    EXPECT_EQ(c.terminals_not_at_extremity, 0) << c.text;
+    EXPECT_GE(c.inside_fraction, 0.95) << c.text;
+}

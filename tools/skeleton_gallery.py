@@ -1,0 +1,106 @@
+#!/usr/bin/env python3
+"""Renders skeleton pictures: the skeleton over the translucent mesh, two views side by side.
+
+Input: JSON files written by the skeleton sweep tests (native/tests/skeleton/sweep_test.cpp),
+each {"mesh": path to OFF, "title": str, "skeleton": {"nodes": [...], "links": [...]},
+"node_part": [...] (optional), "notes": str (optional)}.
+
+    python3 tools/skeleton_gallery.py OUT_DIR IN1.json [IN2.json ...]
+
+Terminals are blue, junctions red, other nodes black. Needs matplotlib and numpy only.
+"""
+
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Poly3DCollection  # noqa: E402
+
+
+def read_off(path, max_faces=6000):
+    with open(path) as f:
+        tokens = f.read().split()
+    assert tokens[0].upper().startswith("OFF")
+    pos = 1 if tokens[0].upper() == "OFF" else 0
+    if pos == 0:
+        tokens[0] = tokens[0][3:]
+    nv, nf = int(tokens[pos]), int(tokens[pos + 1])
+    pos += 3
+    v = np.array(tokens[pos : pos + 3 * nv], dtype=float).reshape(nv, 3)
+    pos += 3 * nv
+    faces = []
+    for _ in range(nf):
+        k = int(tokens[pos])
+        idx = [int(t) for t in tokens[pos + 1 : pos + 1 + k]]
+        pos += 1 + k
+        for i in range(1, k - 1):
+            faces.append((idx[0], idx[i], idx[i + 1]))
+    faces = np.array(faces, dtype=int)
+    if len(faces) > max_faces:  # draw a subset: it is only the translucent backdrop
+        faces = faces[np.linspace(0, len(faces) - 1, max_faces).astype(int)]
+    return v, faces
+
+
+def render(doc, out_path):
+    v, faces = read_off(doc["mesh"])
+    sk = doc["skeleton"]
+    nodes = np.array([n["position"] for n in sk["nodes"]]) if sk["nodes"] else np.zeros((0, 3))
+    degree = np.zeros(len(nodes), dtype=int)
+    for link in sk["links"]:
+        ids = link["nodes"]
+        for a, b in zip(ids[:-1], ids[1:]):
+            if a != b:
+                degree[a] += 1
+                degree[b] += 1
+    # Adjacency double counts nothing: each edge is in exactly one link.
+    centre = (v.max(0) + v.min(0)) / 2
+    span = (v.max(0) - v.min(0)).max() / 2
+    fig = plt.figure(figsize=(6.4, 3.4), dpi=100)
+    views = [(10, -90), (15, -20)]
+    for i, (elev, azim) in enumerate(views):
+        ax = fig.add_subplot(1, 2, i + 1, projection="3d")
+        tri = Poly3DCollection(v[faces], alpha=0.06, facecolor=(0.55, 0.6, 0.7), edgecolor="none")
+        ax.add_collection3d(tri)
+        for link in sk["links"]:
+            ids = link["nodes"]
+            if len(ids) >= 2:
+                p = nodes[ids]
+                ax.plot(p[:, 0], p[:, 1], p[:, 2], color="k", lw=1.0)
+        for sel, colour, size in ((degree == 1, "tab:blue", 14), (degree >= 3, "tab:red", 14)):
+            if sel.any():
+                ax.scatter(*nodes[sel].T, color=colour, s=size, depthshade=False)
+        ax.set_xlim(centre[0] - span, centre[0] + span)
+        ax.set_ylim(centre[1] - span, centre[1] + span)
+        ax.set_zlim(centre[2] - span, centre[2] + span)
+        ax.view_init(elev=elev, azim=azim)
+        ax.set_axis_off()
+    title = doc.get("title", "")
+    t = int((degree == 1).sum())
+    j = int((degree >= 3).sum())
+    fig.suptitle(f"{title}: {len(nodes)} nodes, {j} junctions, {t} terminals", fontsize=9)
+    fig.subplots_adjust(left=0, right=1, bottom=0, top=0.92, wspace=0)
+    fig.savefig(out_path)
+    plt.close(fig)
+
+
+def main(argv):
+    if len(argv) < 3:
+        print(__doc__)
+        return 2
+    out_dir = argv[1]
+    os.makedirs(out_dir, exist_ok=True)
+    for path in argv[2:]:
+        with open(path) as f:
+            doc = json.load(f)
+        name = os.path.splitext(os.path.basename(path))[0]
+        render(doc, os.path.join(out_dir, f"skeleton_{name}.png"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
