@@ -87,7 +87,7 @@ def main() -> int:
               f"{entry['seconds_total']:>8.3f}")
         views.append(View(mesh.positions, mesh.triangles, triangle_labels(mesh, got), got_names,
                           f"{name}: {acc:.0%} correct"))
-    render(views, str(out / "demo.png"))
+    render(views, str(out / "demo.png"), up="z", azimuth=-60.0, elevation=10.0)
     print(f"mean label accuracy {sum(accuracies) / len(accuracies):.3f}; "
           f"{wall / len(targets):.2f} s per target including file input/output")
     print(f"wrote {out}/<target>.seg, <target>_labels.txt, report.json, demo.png")

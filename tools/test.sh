@@ -10,7 +10,7 @@ echo "== C++ tests (ctest)"
 /usr/bin/ctest --test-dir build/release --output-on-failure -j2 -LE slow || status=1
 
 echo "== Python tests (pytest)"
-SEGTRANSFER_BIN="$PWD/build/release/bin" .venv/bin/python -m pytest -q \
+SEGTRANSFER_BIN="$PWD/build/release/bin/segtransfer" .venv/bin/python -m pytest -q \
   native/python/tests $( [ -d addon/tests ] && echo addon/tests ) || status=1
 
 echo "== Blender tests (blender_tests: Debian's Blender 3.4, then the bpy 5.0 module)"

@@ -33,6 +33,7 @@ public:
     void report(double fraction, const std::string& what) const;
     void check() const;
     bool cancelled() const { return cancel_ && cancel_->cancelled(); }
+    const std::shared_ptr<CancelToken>& cancel_token() const { return cancel_; }
 
 private:
     ProgressCallback callback_;

@@ -7,7 +7,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -166,11 +165,23 @@ std::vector<TargetResult> transfer_labels(const Mesh& source, const Labels& labe
     progress.report(0.0, "preparing the source");
     PreparedSource prepared(source, labels, options, report);
     std::vector<TargetResult> results(targets.size());
-    std::atomic<int> done{0};
-    std::mutex progress_mutex;
     const int n = static_cast<int>(targets.size());
-    const int jobs = options.jobs > 0 ? options.jobs
-                                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    // Each target reports its own fraction; the job's fraction is their mean, never decreasing.
+    std::vector<double> fractions(targets.size(), 0.0);
+    double reported = 0.0;
+    int finished = 0;
+    std::mutex progress_mutex;
+    auto update = [&](int i, double f, const std::string& what) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        fractions[i] = std::max(fractions[i], std::min(1.0, f));
+        double sum = 0;
+        for (double x : fractions) sum += x;
+        reported = std::max(reported, sum / std::max(1, n));
+        progress.report(reported, what);
+    };
+    const int jobs = options.jobs > 0
+                         ? options.jobs
+                         : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     tbb::task_arena arena(std::min(std::max(1, n), jobs));
     arena.execute([&] {
         tbb::parallel_for(0, n, 1, [&](int i) {
@@ -179,11 +190,19 @@ std::vector<TargetResult> transfer_labels(const Mesh& source, const Labels& labe
                 results[i].error_kind = "cancelled";
                 return;
             }
-            results[i] = prepared.transfer(*targets[i], progress);
-            const int finished = ++done;
-            std::lock_guard<std::mutex> lock(progress_mutex);
-            progress.report(static_cast<double>(finished) / std::max(1, n),
-                            "target " + std::to_string(finished) + " of " + std::to_string(n));
+            const std::string name = "target " + std::to_string(i + 1) + " of " + std::to_string(n);
+            Progress target_progress(
+                [&, i, name](double f, const std::string& what) {
+                    update(i, 0.95 * f, name + ": " + what);
+                },
+                progress.cancel_token());
+            results[i] = prepared.transfer(*targets[i], target_progress);
+            int count;
+            {
+                std::lock_guard<std::mutex> lock(progress_mutex);
+                count = ++finished;
+            }
+            update(i, 1.0, std::to_string(count) + " of " + std::to_string(n) + " targets done");
         });
     });
     int ok = 0;
