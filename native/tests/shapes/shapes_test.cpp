@@ -4,6 +4,7 @@
 #include "fixtures/shapes.h"
 
 #include "segtransfer/core/errors.h"
+#include "segtransfer/mesh/io.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -622,33 +623,18 @@ TEST(ShapesProgram, WritesOffLabelsAndSeg) {
     p.tail = false;
     const fx::Shape s = fx::make_shape(p);
 
-    std::ifstream off(stem + ".off");
-    std::string header;
-    size_t nv = 0, nf = 0, ne = 0;
-    off >> header >> nv >> nf >> ne;
-    EXPECT_EQ(header, "OFF");
-    EXPECT_EQ(nv, s.soup.positions.size());
-    EXPECT_EQ(nf, s.soup.sizes.size());
-
-    std::ifstream seg(stem + ".seg");
-    std::vector<int> ids;
-    for (int v; seg >> v;) ids.push_back(v);
-    EXPECT_EQ(ids, s.labels.ids);
-
-    std::ifstream labels(stem + "_labels.txt");
-    std::string name, line;
-    std::vector<int> from_txt(nf, -1);
-    std::vector<std::string> names;
-    while (std::getline(labels, name) && std::getline(labels, line)) {
-        names.push_back(name);
-        std::istringstream in(line);
-        for (size_t f; in >> f;) {
-            ASSERT_GE(f, 1u);
-            ASSERT_LE(f, nf);
-            from_txt[f - 1] = static_cast<int>(names.size()) - 1;
-        }
-    }
-    EXPECT_EQ(names, s.labels.names);
-    EXPECT_EQ(from_txt, s.labels.ids);
+    // Read back with the io module.
+    const segtransfer::PolygonSoup soup = segtransfer::read_mesh_file(stem + ".off");
+    EXPECT_EQ(soup.sizes, s.soup.sizes);
+    EXPECT_EQ(soup.indices, s.soup.indices);
+    ASSERT_EQ(soup.positions.size(), s.soup.positions.size());
+    for (size_t v = 0; v < soup.positions.size(); ++v)
+        ASSERT_LT((soup.positions[v] - s.soup.positions[v]).norm(), 1e-6) << "vertex " << v;
+    const int nf = static_cast<int>(soup.sizes.size());
+    EXPECT_EQ(segtransfer::read_seg(stem + ".seg", nf).ids, s.labels.ids);
+    const segtransfer::Labels txt = segtransfer::read_labels_txt(stem + "_labels.txt", nf);
+    ASSERT_EQ(txt.names.size(), s.labels.names.size());
+    for (int f = 0; f < nf; ++f)
+        ASSERT_EQ(txt.names[txt.ids[f]], s.labels.names[s.labels.ids[f]]) << "face " << f;
     for (const char* ext : {".off", ".seg", "_labels.txt"}) std::remove((stem + ext).c_str());
 }
