@@ -15,6 +15,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -110,15 +113,25 @@ struct Row {
     std::map<std::string, double> stage_median;
 };
 
-void add(PartitionMetrics& a, const PartitionMetrics& b, double w) {
-    a.cd += w * b.cd;
-    a.hd += w * b.hd;
-    a.rm += w * b.rm;
-    a.rf += w * b.rf;
-    a.ri += w * b.ri;
-    a.gce += w * b.gce;
-    a.lce += w * b.lce;
-}
+// Means of the metrics that skip undefined values (CD is NaN where only one side has a cut).
+struct MetricMean {
+    std::array<double, 7> sum{};
+    std::array<int, 7> count{};
+    void add(const PartitionMetrics& m) {
+        const std::array<double, 7> v{m.cd, m.hd, m.rm, m.rf, m.ri, m.gce, m.lce};
+        for (size_t k = 0; k < v.size(); ++k)
+            if (std::isfinite(v[k])) {
+                sum[k] += v[k];
+                ++count[k];
+            }
+    }
+    PartitionMetrics mean() const {
+        std::array<double, 7> v{};
+        for (size_t k = 0; k < v.size(); ++k)
+            v[k] = count[k] ? sum[k] / count[k] : std::numeric_limits<double>::quiet_NaN();
+        return {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+    }
+};
 
 std::string fmt(double v, int precision = 3) {
     std::ostringstream s;
@@ -171,6 +184,7 @@ int run_bench(const BenchArgs& args) {
         std::vector<double> acc, secs;
         std::map<std::string, std::vector<double>> stage_secs;
         std::vector<PartitionMetrics> metrics(results.size()), reference(results.size());
+        MetricMean metric_mean, reference_mean;
         tbb::parallel_for(size_t(0), results.size(), [&](size_t i) {
             const Model& t = models[i + 1];
             if (t.humans.empty()) return;
@@ -196,22 +210,17 @@ int run_bench(const BenchArgs& args) {
             acc.push_back(a);
             secs.push_back(r.seconds);
             for (const auto& [stage, s] : r.report.seconds()) stage_secs[stage].push_back(s);
-            add(row.metrics, metrics[i], 1.0);
+            metric_mean.add(metrics[i]);
             pj["label_accuracy"] = a;
             pj["seconds"] = r.seconds;
             pj["CD"] = metrics[i].cd;
             pj["RI"] = metrics[i].ri;
             pairs_json.push_back(pj);
         }
-        for (size_t i = 0; i < results.size(); ++i) add(row.reference, reference[i], 1.0);
+        for (size_t i = 0; i < results.size(); ++i) reference_mean.add(reference[i]);
         row.pairs = static_cast<int>(results.size());
-        const int ok = row.pairs - row.failed;
-        PartitionMetrics m{};
-        add(m, row.metrics, ok > 0 ? 1.0 / ok : 0.0);
-        row.metrics = m;
-        PartitionMetrics ref{};
-        add(ref, row.reference, 1.0 / std::max(1, row.pairs));
-        row.reference = ref;
+        row.metrics = metric_mean.mean();
+        row.reference = reference_mean.mean();
         row.acc_mean = mean(acc);
         row.acc_min = acc.empty() ? 0.0 : *std::min_element(acc.begin(), acc.end());
         row.seconds_median = median(secs);
@@ -245,22 +254,23 @@ int run_bench(const BenchArgs& args) {
         }
         tsv << "\n";
     };
-    PartitionMetrics mean_m{}, mean_ref{};
+    MetricMean mean_m, mean_ref;
     double mean_acc = 0, mean_min = 0, mean_sec = 0;
     for (const auto& r : rows) {
         line(r.category, options.method, r.pairs, r.failed, r.acc_mean, r.acc_min, r.metrics,
              r.seconds_median, &r.stage_median);
         line(r.category, "reference", r.pairs, 0, 0, 0, r.reference, 0, nullptr);
         const double w = 1.0 / static_cast<double>(rows.size());
-        add(mean_m, r.metrics, w);
-        add(mean_ref, r.reference, w);
+        mean_m.add(r.metrics);
+        mean_ref.add(r.reference);
         mean_acc += w * r.acc_mean;
         mean_min += w * r.acc_min;
         mean_sec += w * r.seconds_median;
     }
     if (!rows.empty()) {
-        line("MEAN", options.method, total_pairs, 0, mean_acc, mean_min, mean_m, mean_sec, nullptr);
-        line("MEAN", "reference", total_pairs, 0, 0, 0, mean_ref, 0, nullptr);
+        line("MEAN", options.method, total_pairs, 0, mean_acc, mean_min, mean_m.mean(), mean_sec,
+             nullptr);
+        line("MEAN", "reference", total_pairs, 0, 0, 0, mean_ref.mean(), 0, nullptr);
     }
     std::cout << tsv.str();
     if (!args.out.empty()) write_text_file_atomic(args.out, tsv.str());
