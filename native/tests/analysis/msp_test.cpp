@@ -127,7 +127,7 @@ TEST(Msp, SliceThroughAPoleOfTheSphereIsAMeridian) {
     EXPECT_FALSE(s.open);
 }
 
-TEST(Msp, DISABLED_DebugSteps) {
+TEST(Msp, DISABLED_DebugSteps) {  // prints the perimeter of each plane at one vertex
     const Mesh m = test::cylinder(1.0, 6.0, 64);
     const MeshTopology topo = build_topology(m);
     int v = 0;
@@ -140,5 +140,24 @@ TEST(Msp, DISABLED_DebugSteps) {
         const Vec3 d = std::cos(a) * t + std::sin(a) * n.cross(t);
         const SliceContour s = trace_slice(m, topo, v, d);
         std::printf("dir %d perimeter %.3f steps %ld\n", i, s.perimeter, s.steps);
+    }
+}
+
+TEST(Msp, TracingEveryFewVerticesAgreesWithTracingAll) {
+    const Mesh m = test::stepped_rod(0.5, 1.0, 3.0, 0.8, 64);
+    Report report;
+    const MeshTopology topo = build_topology(m);
+    const MspValues all = compute_msp(m, topo, 16, Progress(), report, 0);
+    for (int hops : {1, 2}) {
+        const MspValues some = compute_msp(m, topo, 16, Progress(), report, hops);
+        EXPECT_LT(some.traced_vertices, m.vertex_count() / (hops == 1 ? 2 : 5));
+        // Away from the round ends, where the MSP climbs steeply towards the poles.
+        int within = 0, body = 0;
+        for (int v = 0; v < m.vertex_count(); ++v) {
+            if (std::abs(m.positions[v].z()) > 3.0) continue;
+            ++body;
+            within += std::abs(some.perimeter[v] - all.perimeter[v]) <= 0.05 * all.perimeter[v];
+        }
+        EXPECT_GE(within, (hops == 1 ? 0.97 : 0.95) * body) << "hops " << hops << ": " << within << " of " << body;
     }
 }

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -147,6 +148,14 @@ TEST(Sweep, DISABLED_Psb) {
                 if (!with_terminal.count(static_cast<int>(i))) ++missing, notes += " M:" + name;
             }
             const auto sum = test::summarise(s);
+            if (std::getenv("SEGTRANSFER_SWEEP_STAGES")) {
+                char buf[256];
+                std::snprintf(buf, sizeof buf, " [msp %.3f steps/v %.0f agd %.3f grad %.3f contract %.3f links %.3f]",
+                              report.seconds("analysis.msp"), report.counter("analysis.msp_steps") / m.vertex_count(),
+                              report.seconds("analysis.agd"), report.seconds("analysis.msp_gradient"),
+                              report.seconds("skeleton.contract"), report.seconds("skeleton.links"));
+                notes += buf;
+            }
             std::printf("| %s | %s | %d | %d | %d | %d | %d | %.3f | %d | %d |%s\n", category.c_str(),
                         id.c_str(), m.triangle_count(), sum.nodes, sum.junctions, sum.terminals,
                         sum.loops, secs, missing, in_torso, notes.c_str());
@@ -235,8 +244,13 @@ TEST(Sweep, DISABLED_Timing) {
         p.pose = 0.5;
         const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
         Report report;
+        const std::clock_t c0 = std::clock();
         const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
+        const std::clock_t c1 = std::clock();
         const Skeleton s = extract_skeleton(m, f, SkeletonOptions{}, Progress(), report);
+        const std::clock_t c2 = std::clock();
+        std::printf("   cpu seconds: analysis %.3f skeleton %.3f\n", double(c1 - c0) / CLOCKS_PER_SEC,
+                    double(c2 - c1) / CLOCKS_PER_SEC);
         std::printf("| %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
                     m.triangle_count(), report.seconds("analysis.topology"), report.seconds("analysis.msp"),
                     report.seconds("analysis.msp_gradient"), report.seconds("analysis.agd"),

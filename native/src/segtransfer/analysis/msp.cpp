@@ -107,7 +107,9 @@ public:
                  double near2 = 0.0) const {
         const Vec3& p = mesh_.positions[v];
         const Vec3& n = topo_.vertex_normals[v];
-        while (w.length <= limit) {
+        // The contour must still get back to v, so length + |x - v| bounds its perimeter from
+        // below: a walk stops as soon as that bound passes the limit.
+        while (w.length <= limit && (w.x - p).squaredNorm() <= (limit - w.length) * (limit - w.length)) {
             ++steps;
             // A planar contour crosses each triangle at most once; more means broken topology.
             if (++w.steps > mesh_.triangle_count()) {
@@ -206,10 +208,10 @@ public:
         long steps = 0;
         bound_hit_ = false;
         while (true) {
-            const double cap = std::min({limit, best.perimeter, give_up_after});
             bool running = false;
             for (Walk& w : walks) {
                 if (w.status != Walk::Running) continue;
+                const double cap = std::min({limit, best.perimeter, give_up_after});
                 advance<false>(v, planes[w.direction], w, cap, steps);
                 if (w.status == Walk::Closed && w.length < best.perimeter) {
                     best.perimeter = w.length;
@@ -221,7 +223,7 @@ public:
                 }
             }
             if (!running || best.perimeter <= limit || give_up_after <= limit) break;
-            limit *= 1.5;
+            limit *= 1.2;
         }
         // Trace the winning plane again, measuring its depth and inscribed disc.
         if (best.direction >= 0) {
@@ -271,8 +273,92 @@ SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, cons
     return out;
 }
 
+namespace {
+
+// Vertices to trace: all (hops <= 0), or a maximal set of vertices more than `hops` edges apart
+// chosen greedily in index order (deterministic, and unchanged by rigid motions).
+std::vector<char> traced_vertices(const MeshTopology& topo, int nv, int hops) {
+    std::vector<char> traced(nv, 1);
+    if (hops <= 0) return traced;
+    std::fill(traced.begin(), traced.end(), 0);
+    std::vector<int> blocked(nv, 0);  // 1 + hop distance to the nearest traced vertex, 0 = none
+    std::vector<int> frontier, next;
+    for (int v = 0; v < nv; ++v) {
+        if (blocked[v]) continue;
+        traced[v] = 1;
+        blocked[v] = 1;
+        frontier.assign(1, v);
+        for (int h = 1; h <= hops && !frontier.empty(); ++h) {
+            next.clear();
+            for (int a : frontier)
+                for (int k = topo.vertex_neighbor_start[a]; k < topo.vertex_neighbor_start[a + 1]; ++k) {
+                    const int b = topo.vertex_neighbors[k];
+                    if (blocked[b] == 0 || blocked[b] > h + 1) {
+                        blocked[b] = h + 1;
+                        next.push_back(b);
+                    }
+                }
+            frontier.swap(next);
+        }
+    }
+    return traced;
+}
+
+// Gives every vertex without a value the mean of the values of its ring neighbours that have
+// one, in breadth-first order from the known vertices. Returns how many stay unknown (pieces
+// of the mesh without any known vertex).
+int fill_from_neighbours(const MeshTopology& topo, std::vector<char>& known, MspValues& out) {
+    const int nv = static_cast<int>(known.size());
+    std::queue<int> queue;
+    std::vector<char> queued(nv, 0);
+    for (int v = 0; v < nv; ++v) {
+        if (known[v]) continue;
+        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k)
+            if (known[topo.vertex_neighbors[k]]) {
+                queue.push(v);
+                queued[v] = 1;
+                break;
+            }
+    }
+    while (!queue.empty()) {
+        const int v = queue.front();
+        queue.pop();
+        double perimeter = 0.0, inscribed = 0.0, depth = 0.0;
+        int count = 0, depth_count = 0, nearest = -1;
+        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
+            const int nb = topo.vertex_neighbors[k];
+            if (known[nb]) {
+                perimeter += out.perimeter[nb];
+                inscribed += out.inscribed[nb];
+                if (std::isfinite(out.depth[nb])) depth += out.depth[nb], ++depth_count;
+                if (nearest < 0) nearest = nb;
+                ++count;
+            } else if (!queued[nb]) {
+                queued[nb] = 1;
+                queue.push(nb);
+            }
+        }
+        if (count == 0) continue;  // cannot happen: it was queued from a known neighbour
+        out.perimeter[v] = perimeter / count;
+        out.inscribed[v] = inscribed / count;
+        out.depth[v] = depth_count > 0 ? depth / depth_count : kInf;
+        out.plane_normal[v] = out.plane_normal[nearest];
+        known[v] = 1;
+    }
+    return static_cast<int>(std::count(known.begin(), known.end(), 0));
+}
+
+}  // namespace
+
+int msp_skip_hops_for(int vertex_count, int requested) {
+    if (requested >= 0) return requested;
+    if (vertex_count < 8000) return 0;
+    if (vertex_count < 60000) return 1;
+    return 2;
+}
+
 MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions,
-                      const Progress& progress, Report& report) {
+                      const Progress& progress, Report& report, int skip_hops) {
     const int nv = mesh.vertex_count();
     directions = std::clamp(directions, 1, 64);
     MspValues out;
@@ -282,6 +368,8 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
     out.plane_normal.assign(nv, Vec3::Zero());
     std::vector<char> open(nv, 0);
     std::atomic<bool> cancelled{false};
+    const std::vector<char> traced = traced_vertices(topo, nv, skip_hops);
+    out.traced_vertices = static_cast<int>(std::count(traced.begin(), traced.end(), 1));
 
     // Precomputed rotation steps (planes repeat after 180 degrees).
     std::vector<double> cs(directions), sn(directions);
@@ -303,6 +391,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
         std::vector<Plane> planes(directions);
         long steps = 0;
         for (int v = r.begin(); v < r.end(); ++v) {
+            if (!traced[v]) continue;
             Vec3 u, w;
             if (!tangent_frame(mesh, topo, v, u, w)) continue;
             const Vec3& n = topo.vertex_normals[v];
@@ -331,7 +420,6 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
                         " vertices hit the step bound of the slice tracing; their MSP is the "
                         "shortest slice closed by then",
                     "mesh");
-    progress.check();
 
     for (int v = 0; v < nv; ++v) out.open_vertices += open[v];
     if (out.open_vertices > 0)
@@ -341,63 +429,32 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
                         "were ignored",
                     "mesh");
 
-    // Unresolved vertices take the mean of resolved neighbours, growing inwards (breadth first)
-    // from the resolved ones; a component with no resolved vertex at all uses the perimeter of
-    // the sphere of its area.
-    std::vector<int> unresolved;
-    for (int v = 0; v < nv; ++v)
-        if (!std::isfinite(out.perimeter[v])) unresolved.push_back(v);
-    out.unresolved_vertices = static_cast<int>(unresolved.size());
-    if (!unresolved.empty()) {
-        std::vector<char> known(nv, 0);
-        std::queue<int> queue;
-        for (int v = 0; v < nv; ++v)
-            if (std::isfinite(out.perimeter[v])) known[v] = 1;
-        for (int v : unresolved)
-            for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k)
-                if (known[topo.vertex_neighbors[k]]) {
-                    queue.push(v);
-                    break;
-                }
-        std::vector<char> queued(nv, 0);
-        for (std::queue<int> q = queue; !q.empty(); q.pop()) queued[q.front()] = 1;
-        while (!queue.empty()) {
-            const int v = queue.front();
-            queue.pop();
-            double sum = 0.0;
-            int cnt = 0;
-            for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
-                const int nb = topo.vertex_neighbors[k];
-                if (known[nb]) {
-                    sum += out.perimeter[nb];
-                    ++cnt;
-                } else if (!queued[nb]) {
-                    queued[nb] = 1;
-                    queue.push(nb);
-                }
-            }
-            if (cnt > 0) out.perimeter[v] = sum / cnt;
-            out.inscribed[v] = out.perimeter[v] / (2.0 * M_PI);
-            known[v] = 1;
-        }
+    // Vertices not traced, and traced ones without any closed slice, take the mean of their
+    // neighbours; a piece with no closed slice at all uses the perimeter of the sphere of its
+    // area.
+    std::vector<char> known(nv, 0);
+    for (int v = 0; v < nv; ++v) {
+        known[v] = std::isfinite(out.perimeter[v]);
+        if (traced[v] && !known[v]) ++out.unresolved_vertices;
+    }
+    const int left = fill_from_neighbours(topo, known, out);
+    if (left > 0) {
         std::vector<double> component_area(topo.component_count, 0.0);
         for (int v = 0; v < nv; ++v) component_area[topo.vertex_component[v]] += topo.vertex_areas[v];
-        int fallback = 0;
-        for (int v : unresolved)
-            if (!std::isfinite(out.perimeter[v])) {
+        for (int v = 0; v < nv; ++v)
+            if (!known[v]) {
                 out.perimeter[v] = 2.0 * M_PI * std::sqrt(component_area[topo.vertex_component[v]] / (4.0 * M_PI));
                 out.inscribed[v] = out.perimeter[v] / (2.0 * M_PI);
-                ++fallback;
             }
+    }
+    if (out.unresolved_vertices > 0 || left > 0)
         report.warn("msp_unresolved",
                     std::to_string(out.unresolved_vertices) +
                         " vertices have no closed slice (open or degenerate surface); their MSP "
                         "was filled in from neighbours" +
-                        (fallback > 0 ? " (" + std::to_string(fallback) +
-                                            " from the area of their component)"
-                                      : std::string()),
+                        (left > 0 ? " (" + std::to_string(left) + " from the area of their piece)"
+                                  : std::string()),
                     "mesh");
-    }
     return out;
 }
 

@@ -44,6 +44,7 @@ struct MspValues {
     int open_vertices = 0;            //!< vertices where some slice ran into a hole
     int unresolved_vertices = 0;      //!< vertices without any closed slice (value filled in)
     long steps = 0;                   //!< triangles crossed by all traces (the cost)
+    int traced_vertices = 0;          //!< vertices whose slices were traced (the others averaged)
 };
 
 //! MSP of every vertex with `directions` planes rotated about the normal in steps of
@@ -51,8 +52,14 @@ struct MspValues {
 //! result does not change under rigid motions or scaling). A slice that runs into a hole of
 //! an open mesh does not count; a vertex all of whose slices do is "unresolved" and takes the
 //! mean of resolved neighbours (growing inwards from them, report code `msp_unresolved`).
-//! Runs in parallel; calls progress.check() between blocks.
+//! With skip_hops = k > 0 only a maximal set of vertices more than k edges apart is traced
+//! (about 1/4 of them for k = 1, 1/10 for k = 2) and the others take the mean of their traced
+//! neighbours, breadth first. Runs in parallel; CancelledError when cancelled.
 MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions,
-                      const Progress& progress, Report& report);
+                      const Progress& progress, Report& report, int skip_hops = 0);
+
+//! The skip_hops analyse_surface uses: `requested` when >= 0, else 0 below 8000 vertices, 1
+//! below 60000, 2 above.
+int msp_skip_hops_for(int vertex_count, int requested);
 
 }  // namespace segtransfer

@@ -38,7 +38,9 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
     progress.report(0.0, "MSP");
     {
         StageTimer timer(report, "analysis.msp");
-        MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report);
+        const int hops = msp_skip_hops_for(mesh.vertex_count(), options.msp_skip_hops);
+        MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report, hops);
+        report.set_counter("analysis.msp_traced_vertices", msp.traced_vertices);
         out.msp = std::move(msp.perimeter);
         out.msp_depth = std::move(msp.depth);
         out.msp_inscribed = std::move(msp.inscribed);

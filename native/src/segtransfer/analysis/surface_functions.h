@@ -20,9 +20,10 @@ struct AnalysisOptions {
     int slice_directions = 16;     //!< MSP slice planes per vertex, 180/n degrees apart (thesis 3.1)
     double gradient_radius = 0.02; //!< MSP gradient neighbourhood radius / bounding-box diagonal (3.2)
     int agd_samples = 48;          //!< AGD geodesic sources (farthest-point sampled); 0 = exact
+    int msp_skip_hops = -1;        //!< MSP traced at vertices more than this many edges apart, averaged between; 0 = every vertex; -1 = by size (0 below 8k vertices, 1 below 60k, else 2)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_directions, gradient_radius,
-                                                agd_samples)
+                                                agd_samples, msp_skip_hops)
 
 //! Per-vertex functions of one mesh; every vector has one entry per mesh vertex.
 struct SurfaceFunctions {
