@@ -151,14 +151,19 @@ void write_seg(const std::string& path, const std::vector<int>& labels) {
 }
 
 void write_labels_txt(const std::string& path, const Labels& labels) {
-    const int parts = labels.part_count();
-    std::vector<std::vector<int>> faces(static_cast<std::size_t>(std::max(parts, 0)));
+    // Faces grouped by label through a sort, not a vector per label value: values may be sparse
+    // (one face with label 2000000000 must not allocate 2e9 lists).
+    std::vector<std::pair<int, int>> keyed;  // (label, 1-based face)
+    keyed.reserve(labels.ids.size());
     for (std::size_t f = 0; f < labels.ids.size(); ++f)
-        if (labels.ids[f] >= 0) faces[labels.ids[f]].push_back(static_cast<int>(f) + 1);
+        if (labels.ids[f] >= 0) keyed.push_back({labels.ids[f], static_cast<int>(f) + 1});
+    std::sort(keyed.begin(), keyed.end());
     std::string out;
     char buffer[16];
-    for (int v = 0; v < parts; ++v) {
-        if (faces[v].empty()) continue;
+    for (std::size_t s = 0; s < keyed.size();) {
+        const int v = keyed[s].first;
+        std::vector<int> faces;
+        for (; s < keyed.size() && keyed[s].first == v; ++s) faces.push_back(keyed[s].second);
         // Unnamed parts get "part_<v>"; a name must not look like a face list.
         std::string name = v < static_cast<int>(labels.names.size()) ? labels.names[v] : "";
         if (name.empty()) name = "part_" + std::to_string(v);
@@ -166,9 +171,9 @@ void write_labels_txt(const std::string& path, const Labels& labels) {
             io_fail(path, "part name " + quote(name) + " contains a line break");
         out += name;
         out += '\n';
-        for (std::size_t k = 0; k < faces[v].size(); ++k) {
+        for (std::size_t k = 0; k < faces.size(); ++k) {
             if (k) out += ' ';
-            out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, faces[v][k]).ptr);
+            out.append(buffer, std::to_chars(buffer, buffer + sizeof buffer, faces[k]).ptr);
         }
         out += '\n';
     }
