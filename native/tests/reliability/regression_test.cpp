@@ -48,5 +48,22 @@ TEST(Regression, WriteLabelsTxtWithASparseHugeLabelValueWritesOnlyTheUsedParts) 
     EXPECT_EQ(back.ids, (std::vector<int>{0, 1, 0, -1}));
 }
 
+// corpus labels_huge_value: the JSON report looped over every value up to the largest label
+// (2e9 iterations, a hang with a growing "parts_missing" list).
+TEST(Regression, ReportOfASparseHugeLabelValueListsOnlyTheSourceParts) {
+    Report report;
+    const Mesh mesh = intake_polygons(fixtures::cube_quads(), {}, report);
+    const Labels labels{{0, 0, 0, 0, 0, 2000000000}, {}};
+    TargetResult result;
+    result.ok = true;
+    result.labels = {0, 0, 0, 0, 0, 0};
+    const auto start = std::chrono::steady_clock::now();
+    const nlohmann::json j = transfer_report_json(report, {result}, {"cube"}, labels);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(5));
+    ASSERT_EQ(j["targets"].size(), 1u);
+    EXPECT_EQ(j["targets"][0]["parts_missing"], nlohmann::json::array({2000000000}));
+    EXPECT_EQ(j["targets"][0]["part_count"], 1);
+}
+
 }  // namespace
 }  // namespace segtransfer

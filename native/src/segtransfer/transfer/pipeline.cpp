@@ -220,6 +220,11 @@ nlohmann::json transfer_report_json(const Report& report, const std::vector<Targ
     nlohmann::json out = report.to_json();
     out["source_parts"] = source_labels.names;
     out["targets"] = nlohmann::json::array();
+    // The source's parts: every name, else the values in use (label values may be sparse,
+    // e.g. one face with segment 2000000000: never loop up to the largest).
+    std::set<int> source_parts(source_labels.ids.begin(), source_labels.ids.end());
+    source_parts.erase(kUnassigned);
+    for (int v = 0; v < static_cast<int>(source_labels.names.size()); ++v) source_parts.insert(v);
     for (size_t i = 0; i < results.size(); ++i) {
         const auto& r = results[i];
         nlohmann::json t = r.report.to_json();
@@ -248,7 +253,7 @@ nlohmann::json transfer_report_json(const Report& report, const std::vector<Targ
             t["parts"] = parts;
             t["part_count"] = present;
             nlohmann::json missing = nlohmann::json::array();
-            for (int v = 0; v < source_labels.part_count(); ++v)
+            for (int v : source_parts)
                 if (!counts.count(v))
                     missing.push_back(v < static_cast<int>(source_labels.names.size())
                                           ? nlohmann::json(source_labels.names[v])
