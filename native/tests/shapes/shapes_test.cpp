@@ -46,7 +46,8 @@ EdgeCounts count_edges(const Mesh& mesh) {
     std::map<std::pair<int, int>, std::vector<int>> faces_of;
     for (int t = 0; t < mesh.triangle_count(); ++t) {
         const auto& f = mesh.triangles[t];
-        if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || segtransfer::triangle_area(mesh, t) <= 0)
+        if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2] ||
+            segtransfer::triangle_area(mesh, t) <= 0)
             ++c.degenerate;
         for (int k = 0; k < 3; ++k) {
             const int a = f[k], b = f[(k + 1) % 3];
@@ -175,7 +176,8 @@ TEST_P(ShapeResolution, IsOneClosedOrientedSphereNearTheFaceTarget) {
     expect_closed_sphere(s, fx::body_name(body));
     const double n = static_cast<double>(s.soup.sizes.size());
     EXPECT_NEAR(n / faces, 1.0, 0.3);
-    EXPECT_TRUE(std::all_of(s.soup.sizes.begin(), s.soup.sizes.end(), [](int k) { return k == 3; }));
+    EXPECT_TRUE(
+        std::all_of(s.soup.sizes.begin(), s.soup.sizes.end(), [](int k) { return k == 3; }));
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, ShapeResolution,
@@ -342,7 +344,8 @@ TEST(Shapes, LeftPartsAreOnPositiveY) {
         for (size_t i = 0; i < s.parts.size(); ++i) {
             if (s.parts[i].side == fx::Side::Center) continue;
             const double mean = y[i] / n[i];
-            EXPECT_EQ(mean > 0, s.parts[i].side == fx::Side::Left) << s.parts[i].name << " " << mean;
+            EXPECT_EQ(mean > 0, s.parts[i].side == fx::Side::Left)
+                << s.parts[i].name << " " << mean;
         }
     }
 }
@@ -497,9 +500,11 @@ TEST(Shapes, ProportionChangesLimbLengthsWithinFortyPercent) {
     for (uint32_t seed = 1; seed <= 6; ++seed) {
         p.seed = seed;
         const fx::Shape s = fx::make_shape(p);
-        for (const auto& [a, b] : {std::pair<std::string, std::string>{"shoulder_left", "elbow_left"},
-                                   {"hip_right", "knee_right"},
-                                   {"neck_base", "neck_top"}}) {
+        using Pair = std::pair<std::string, std::string>;
+        const std::array<Pair, 3> bones = {Pair{"shoulder_left", "elbow_left"},
+                                           Pair{"hip_right", "knee_right"},
+                                           Pair{"neck_base", "neck_top"}};
+        for (const auto& [a, b] : bones) {
             const double ratio = length(s, a, b) / length(rest, a, b);
             EXPECT_GE(ratio, 0.6 - 1e-9) << a;
             EXPECT_LE(ratio, 1.4 + 1e-9) << a;
@@ -570,7 +575,9 @@ TEST(Shapes, SameParamsGiveBitIdenticalOutput) {
     ASSERT_EQ(a.soup.positions.size(), b.soup.positions.size());
     for (size_t v = 0; v < a.soup.positions.size(); ++v)
         for (int k = 0; k < 3; ++k)
-            ASSERT_EQ(std::memcmp(&a.soup.positions[v][k], &b.soup.positions[v][k], sizeof(double)), 0)
+            ASSERT_EQ(std::memcmp(&a.soup.positions[v][k], &b.soup.positions[v][k],
+                                  sizeof(double)),
+                      0)
                 << "vertex " << v;
     EXPECT_EQ(a.soup.indices, b.soup.indices);
     EXPECT_EQ(a.soup.sizes, b.soup.sizes);
