@@ -1,0 +1,539 @@
+// The correspondence tree (thesis 4.1, 4.3.3, 4.4): start pairs, depth-first search over partial
+// correspondences with a stack of pending node pairs per tree node, next node pairs by node
+// clustering or link extension, and the cheapest unique leaf by eq. 4.7.
+
+#include "segtransfer/core/errors.h"
+#include "segtransfer/correspond/internal.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+
+namespace segtransfer {
+
+using namespace correspond_detail;
+
+namespace {
+
+struct Pending {
+    std::vector<int> s, t;  // the node pair (clusters)
+    HalfLink s_in, t_in;    // the links the search arrived by, leaving the pair backwards
+    bool has_in = false;
+    int pair = -1;          // index of the key pair
+};
+
+struct PathMatch {
+    std::vector<HalfLink> s_path, t_path;
+    int from_pair = -1, to_pair = -1;
+    double cost = 0.0, angle = 0.0;
+};
+
+// One tree node: a partial correspondence and its stack of node pairs still to process.
+struct State {
+    std::vector<KeyNodePair> pairs;
+    std::vector<PathMatch> paths;
+    std::vector<int> s_owner, t_owner;         // node -> key pair, -1
+    std::vector<char> s_link_used, t_link_used;  // matched, collapsed or skipped
+    std::vector<Pending> stack;
+    std::vector<double> node_costs, link_costs;
+};
+
+using Clock = std::chrono::steady_clock;
+
+class Search {
+public:
+    Search(const SkeletonGraph& gs, const SkeletonGraph& gt, const CorrespondOptions& o,
+           const Progress& progress, Report& report)
+        : gs_(gs), gt_(gt), o_(o), progress_(progress), report_(report),
+          td_s_(o.t_d * gs.diagonal), td_t_(o.t_d * gt.diagonal), start_(Clock::now()) {}
+
+    Correspondence run();
+
+private:
+    const SkeletonGraph& gs_;
+    const SkeletonGraph& gt_;
+    const CorrespondOptions& o_;
+    const Progress& progress_;
+    Report& report_;
+    double td_s_, td_t_;
+    Clock::time_point start_;
+    int tree_nodes_ = 0;
+    bool stopped_ = false;
+    bool fallback_warned_ = false;
+    double max_node_ = 0.0, max_link_ = 0.0;
+    std::vector<State> leaves_;
+
+    double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+    bool budget_left() {
+        if (!stopped_ && (tree_nodes_ >= o_.max_tree_nodes || elapsed() > o_.max_seconds)) {
+            stopped_ = true;
+            report_.warn("correspond_stopped_early",
+                         "the correspondence search reached its bound (" +
+                             std::to_string(tree_nodes_) + " tree nodes, " +
+                             std::to_string(elapsed()) + " s) and finished without branching");
+        }
+        return !stopped_;
+    }
+    State empty_state() const;
+    int accept_pair(State& st, std::vector<int> cs, std::vector<int> ct, double cost, bool start,
+                    bool extended) const;
+    void next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int from_pair, double cost,
+                   double angle);
+    void expand(State st, std::vector<State>& dfs);
+    Correspondence result(const State& st) const;
+};
+
+std::vector<char> owned_mask(const std::vector<int>& owner) {
+    std::vector<char> m(owner.size(), 0);
+    for (size_t i = 0; i < owner.size(); ++i) m[i] = owner[i] >= 0;
+    return m;
+}
+
+HalfLink reversed(const HalfLink& h) { return {h.link, !h.forward, h.far, h.from}; }
+
+State Search::empty_state() const {
+    State st;
+    st.s_owner.assign(gs_.node_count(), -1);
+    st.t_owner.assign(gt_.node_count(), -1);
+    st.s_link_used.assign(gs_.link_length.size(), 0);
+    st.t_link_used.assign(gt_.link_length.size(), 0);
+    return st;
+}
+
+int Search::accept_pair(State& st, std::vector<int> cs, std::vector<int> ct, double cost,
+                        bool start, bool extended) const {
+    const int id = static_cast<int>(st.pairs.size());
+    for (int n : cs) st.s_owner[n] = id;
+    for (int n : ct) st.t_owner[n] = id;
+    // Links inside a cluster are collapsed into the virtual node: unmatched (4.3.3).
+    for (int n : cs)
+        for (const HalfLink& h : gs_.leaving[n])
+            if (h.far != n && std::find(cs.begin(), cs.end(), h.far) != cs.end()) st.s_link_used[h.link] = 1;
+    for (int n : ct)
+        for (const HalfLink& h : gt_.leaving[n])
+            if (h.far != n && std::find(ct.begin(), ct.end(), h.far) != ct.end()) st.t_link_used[h.link] = 1;
+    KeyNodePair p;
+    p.source = std::move(cs);
+    p.target = std::move(ct);
+    p.cost = cost;
+    p.start = start;
+    p.extended = extended;
+    st.pairs.push_back(std::move(p));
+    st.node_costs.push_back(cost);
+    return id;
+}
+
+bool has_free_links(const SkeletonGraph& g, const std::vector<int>& cluster,
+                    const std::vector<char>& used) {
+    for (const HalfLink& h : external_links(g, cluster))
+        if (!used[h.link]) return true;
+    return false;
+}
+
+void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int from_pair,
+                       double cost, double angle) {
+    st.s_link_used[hs.link] = 1;
+    st.t_link_used[ht.link] = 1;
+    PathMatch m;
+    m.from_pair = from_pair;
+    m.cost = cost;
+    m.angle = angle;
+    m.s_path = {hs};
+    m.t_path = {ht};
+    const int a = hs.far, b = ht.far;
+    if (st.s_owner[a] >= 0 || st.t_owner[b] >= 0) {
+        // The link runs into what is already matched (a loop closing): keep the link pair, and
+        // its end pair only when both ends were matched to each other.
+        if (st.s_owner[a] >= 0 && st.s_owner[a] == st.t_owner[b]) m.to_pair = st.s_owner[a];
+        st.paths.push_back(std::move(m));
+        return;
+    }
+    const std::vector<char> bs = owned_mask(st.s_owner), bt = owned_mask(st.t_owner);
+    auto try_pair = [&](int u, int v, std::vector<int>& cu, std::vector<int>& cv, double& c) {
+        // Node clustering whatever the raw cost (4.3.3), then the raw pair.
+        cu = cluster_around(gs_, u, td_s_, bs);
+        cv = cluster_around(gt_, v, td_t_, bt);
+        c = node_cost(gs_, cu, gt_, cv, o_.epsilon);
+        if (c < o_.t_n) return true;
+        if (cu.size() == 1 && cv.size() == 1) return false;
+        cu = {u};
+        cv = {v};
+        c = node_cost(gs_, cu, gt_, cv, o_.epsilon);
+        return c < o_.t_n;
+    };
+    std::vector<int> cu, cv;
+    double c = 0.0;
+    bool extended = false;
+    if (!try_pair(a, b, cu, cv, c)) {
+        // Link extension: node pairs of both sub-skeletons by normalised path distance.
+        const Reach rs = reach_through(gs_, st.pairs[from_pair].source, hs, bs);
+        const Reach rt = reach_through(gt_, st.pairs[from_pair].target, ht, bt);
+        std::vector<std::pair<double, std::pair<int, int>>> order;
+        for (int u : rs.order)
+            for (int v : rt.order)
+                if (!(u == a && v == b))
+                    order.push_back({rs.distance[u] / gs_.total_length + rt.distance[v] / gt_.total_length, {u, v}});
+        std::sort(order.begin(), order.end());
+        bool found = false;
+        const size_t tries = std::min<size_t>(order.size(), 512);
+        for (size_t i = 0; i < tries && !found; ++i) {
+            const auto [u, v] = order[i].second;
+            if (try_pair(u, v, cu, cv, c)) {
+                found = true;
+                m.s_path = rs.path_to(u);
+                m.t_path = rt.path_to(v);
+            }
+        }
+        if (!found) {
+            st.paths.push_back(std::move(m));
+            return;
+        }
+        extended = true;
+        // The nodes passed on the way and their branches stay unmatched.
+        auto skip = [](const SkeletonGraph& g, const std::vector<HalfLink>& path,
+                       std::vector<char>& used) {
+            for (const HalfLink& e : path) used[e.link] = 1;
+            for (size_t i = 0; i + 1 < path.size(); ++i)
+                for (const HalfLink& e : g.leaving[path[i].far]) used[e.link] = 1;
+        };
+        skip(gs_, m.s_path, st.s_link_used);
+        skip(gt_, m.t_path, st.t_link_used);
+    }
+    const int id = accept_pair(st, cu, cv, c, false, extended);
+    m.to_pair = id;
+    Pending p;
+    p.s = st.pairs[id].source;
+    p.t = st.pairs[id].target;
+    p.s_in = reversed(m.s_path.back());
+    p.t_in = reversed(m.t_path.back());
+    p.has_in = true;
+    p.pair = id;
+    st.paths.push_back(std::move(m));
+    if (has_free_links(gs_, p.s, st.s_link_used) && has_free_links(gt_, p.t, st.t_link_used))
+        st.stack.push_back(std::move(p));
+}
+
+LinkSide link_side(const SkeletonGraph& g, const std::vector<int>& cluster,
+                   const std::vector<char>& used, const Pending& p, bool source,
+                   const CorrespondOptions& o) {
+    LinkSide side;
+    const std::vector<HalfLink> all = external_links(g, cluster);
+    const std::vector<double> sizes = subskeleton_sizes(g, cluster, all);
+    for (size_t i = 0; i < all.size(); ++i) {
+        if (used[all[i].link]) continue;
+        side.links.push_back(all[i]);
+        side.sizes.push_back(sizes[i]);
+    }
+    Eigen::Vector3d origin;
+    double radius = 0.0;
+    cluster_ball(g, cluster, origin, radius);
+    radius *= o.link_vector_radius;
+    std::vector<Eigen::VectorXd> descriptors;
+    for (const HalfLink& h : side.links) {
+        side.vectors.push_back(local_vector(g, h, origin, radius));
+        descriptors.push_back(volume_descriptor(g, cluster, h, o.k));
+    }
+    side.cluster = cluster_links(descriptors, o.cluster_threshold);
+    if (p.has_in) {
+        side.has_in = true;
+        side.in_vector = local_vector(g, source ? p.s_in : p.t_in, origin, radius);
+    }
+    return side;
+}
+
+void Search::expand(State st, std::vector<State>& dfs) {
+    const Pending p = st.stack.back();
+    st.stack.pop_back();
+    const LinkSide s = link_side(gs_, p.s, st.s_link_used, p, true, o_);
+    const LinkSide t = link_side(gt_, p.t, st.t_link_used, p, false, o_);
+    bool fallback = false, truncated = false;
+    std::vector<Assignment> options =
+        s.links.empty() || t.links.empty() ? std::vector<Assignment>{}
+                                           : match_links(s, t, o_, fallback, truncated);
+    if (truncated && !stopped_) {
+        stopped_ = true;
+        report_.warn("correspond_stopped_early",
+                     "a node pair has more link correspondences than max_link_assignments; "
+                     "only the first were compared",
+                     "node pair " + std::to_string(p.pair));
+    }
+    if (fallback && !fallback_warned_) {
+        fallback_warned_ = true;
+        report_.warn("correspond_cluster_fallback",
+                     "no link correspondence respected the link clusters at a node pair; all "
+                     "were compared",
+                     "node pair " + std::to_string(p.pair));
+    }
+    if (options.empty()) {  // nothing to match here: the tree node stays as it is
+        dfs.push_back(std::move(st));
+        return;
+    }
+    for (const Assignment& a : options) max_link_ = std::max(max_link_, a.cost);
+    size_t branches = 1;
+    while (branches < options.size() && static_cast<int>(branches) < o_.max_branches &&
+           options[branches].cost <= options[0].cost * (1.0 + o_.branch_tolerance) &&
+           budget_left())
+        ++branches;
+    // Pushed in reverse so the cheapest is explored first (depth first).
+    for (size_t b = branches; b-- > 0;) {
+        State child = b == 0 ? std::move(st) : st;
+        ++tree_nodes_;
+        const Assignment& a = options[b];
+        child.link_costs.push_back(a.cost);
+        for (size_t i = 0; i < s.links.size(); ++i) {
+            if (a.map[i] < 0) continue;
+            const HalfLink& hs = s.links[i];
+            const HalfLink& ht = t.links[a.map[i]];
+            if (child.s_link_used[hs.link] || child.t_link_used[ht.link]) continue;  // taken by an earlier extension
+            next_pair(child, hs, ht, p.pair, a.cost, a.angles[i]);
+        }
+        for (double c : child.node_costs) max_node_ = std::max(max_node_, c);
+        dfs.push_back(std::move(child));
+        if (b == 0) break;
+    }
+}
+
+std::vector<int> chain_of(const SkeletonGraph& g, const std::vector<HalfLink>& path) {
+    std::vector<int> nodes;
+    for (const HalfLink& e : path) {
+        const std::vector<int> c = g.chain(e);
+        nodes.insert(nodes.end(), c.begin() + (nodes.empty() ? 0 : 1), c.end());
+    }
+    return nodes;
+}
+
+std::vector<double> fractions(const Skeleton& s, const std::vector<int>& chain) {
+    std::vector<double> at(chain.size(), 0.0);
+    for (size_t i = 1; i < chain.size(); ++i)
+        at[i] = at[i - 1] + (s.nodes[chain[i]].position - s.nodes[chain[i - 1]].position).norm();
+    const double total = at.empty() ? 0.0 : at.back();
+    for (double& x : at) x = total > 0.0 ? x / total : 0.0;
+    return at;
+}
+
+// For each node of chain a: the node of chain b at the nearest fraction of the path length.
+void map_along(const std::vector<int>& a, const std::vector<double>& fa, const std::vector<int>& b,
+               const std::vector<double>& fb, std::vector<int>& match, bool a_is_source,
+               std::vector<std::array<int, 2>>& pairs) {
+    size_t j = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        while (j + 1 < b.size() && std::abs(fb[j + 1] - fa[i]) <= std::abs(fb[j] - fa[i])) ++j;
+        if (match[a[i]] < 0) match[a[i]] = b[j];
+        pairs.push_back(a_is_source ? std::array<int, 2>{a[i], b[j]} : std::array<int, 2>{b[j], a[i]});
+    }
+}
+
+Correspondence Search::result(const State& st) const {
+    Correspondence c;
+    const Skeleton& s = *gs_.s;
+    const Skeleton& t = *gt_.s;
+    c.key_pairs = st.pairs;
+    c.source_node_match.assign(s.node_count(), -1);
+    c.target_node_match.assign(t.node_count(), -1);
+    c.source_link_match.assign(s.links.size(), {});
+    c.target_link_match.assign(t.links.size(), {});
+    for (const KeyNodePair& p : st.pairs) {
+        for (int a : p.source)
+            for (int b : p.target) c.node_pairs.push_back({a, b});
+        for (int a : p.source) c.source_node_match[a] = p.target.front();
+        for (int b : p.target) c.target_node_match[b] = p.source.front();
+    }
+    for (const PathMatch& m : st.paths) {
+        LinkPair lp;
+        for (const HalfLink& e : m.s_path) lp.source_links.push_back(e.link), lp.source_forward.push_back(e.forward);
+        for (const HalfLink& e : m.t_path) lp.target_links.push_back(e.link), lp.target_forward.push_back(e.forward);
+        lp.source_nodes = chain_of(gs_, m.s_path);
+        lp.target_nodes = chain_of(gt_, m.t_path);
+        lp.from_pair = m.from_pair;
+        lp.to_pair = m.to_pair;
+        lp.cost = m.cost;
+        lp.angle = m.angle;
+        const std::vector<double> fs = fractions(s, lp.source_nodes), ft = fractions(t, lp.target_nodes);
+        map_along(lp.source_nodes, fs, lp.target_nodes, ft, c.source_node_match, true, c.node_pairs);
+        map_along(lp.target_nodes, ft, lp.source_nodes, fs, c.target_node_match, false, c.node_pairs);
+        for (int a : lp.source_links)
+            for (int b : lp.target_links) {
+                c.source_link_match[a].push_back(b);
+                c.target_link_match[b].push_back(a);
+            }
+        c.link_pairs.push_back(std::move(lp));
+    }
+    std::sort(c.node_pairs.begin(), c.node_pairs.end());
+    c.node_pairs.erase(std::unique(c.node_pairs.begin(), c.node_pairs.end()), c.node_pairs.end());
+    for (auto& v : c.source_link_match) std::sort(v.begin(), v.end()), v.erase(std::unique(v.begin(), v.end()), v.end());
+    for (auto& v : c.target_link_match) std::sort(v.begin(), v.end()), v.erase(std::unique(v.begin(), v.end()), v.end());
+    for (int n = 0; n < s.node_count(); ++n)
+        if (c.source_node_match[n] < 0) c.unmatched_source_nodes.push_back(n);
+    for (int n = 0; n < t.node_count(); ++n)
+        if (c.target_node_match[n] < 0) c.unmatched_target_nodes.push_back(n);
+    for (size_t l = 0; l < s.links.size(); ++l)
+        if (c.source_link_match[l].empty()) c.unmatched_source_links.push_back(static_cast<int>(l));
+    for (size_t l = 0; l < t.links.size(); ++l)
+        if (c.target_link_match[l].empty()) c.unmatched_target_links.push_back(static_cast<int>(l));
+    c.node_costs = st.node_costs;
+    c.link_costs = st.link_costs;
+    return c;
+}
+
+// What makes two leaves the same correspondence: the key pairs and the matched paths.
+std::vector<int> signature(const State& st) {
+    std::vector<std::vector<int>> parts;
+    for (const KeyNodePair& p : st.pairs) {
+        std::vector<int> v = p.source;
+        std::sort(v.begin(), v.end());
+        v.push_back(-1);
+        std::vector<int> w = p.target;
+        std::sort(w.begin(), w.end());
+        v.insert(v.end(), w.begin(), w.end());
+        v.push_back(-2);
+        parts.push_back(std::move(v));
+    }
+    for (const PathMatch& m : st.paths) {
+        std::vector<int> v{-3};
+        for (const HalfLink& e : m.s_path) v.push_back(e.link);
+        v.push_back(-4);
+        for (const HalfLink& e : m.t_path) v.push_back(e.link);
+        parts.push_back(std::move(v));
+    }
+    std::sort(parts.begin(), parts.end());
+    std::vector<int> out;
+    for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+    return out;
+}
+
+Correspondence Search::run() {
+    std::vector<State> dfs;
+    // Start pairs (4.2): junction pairs below t_in, cheapest first.
+    const bool junctions = !gs_.junctions.empty() && !gt_.junctions.empty();
+    const std::vector<int>& ks = junctions ? gs_.junctions : gs_.key_nodes;
+    const std::vector<int>& kt = junctions ? gt_.junctions : gt_.key_nodes;
+    std::vector<std::pair<double, std::pair<int, int>>> starts;
+    for (int a : ks)
+        for (int b : kt) starts.push_back({node_cost(gs_, {a}, gt_, {b}, o_.epsilon), {a, b}});
+    std::sort(starts.begin(), starts.end());
+    size_t count = 0;
+    while (count < starts.size() && count < static_cast<size_t>(std::max(1, o_.max_start_pairs)) &&
+           starts[count].first < o_.t_in)
+        ++count;
+    if (count == 0 && !starts.empty()) {
+        count = 1;
+        report_.warn("correspond_no_start_below_t_in",
+                     "no junction pair costs less than t_in; the cheapest (" +
+                         std::to_string(starts[0].first) + ") starts the search");
+    }
+    std::set<std::pair<std::vector<int>, std::vector<int>>> seen;
+    const std::vector<char> none_s(gs_.node_count(), 0), none_t(gt_.node_count(), 0);
+    std::vector<State> start_states;
+    for (size_t i = 0; i < count; ++i) {
+        const auto [a, b] = starts[i].second;
+        std::vector<int> cs = cluster_around(gs_, a, td_s_, none_s);
+        std::vector<int> ct = cluster_around(gt_, b, td_t_, none_t);
+        double c = node_cost(gs_, cs, gt_, ct, o_.epsilon);
+        if (!(c < o_.t_n) || (cs.size() == 1 && ct.size() == 1)) {
+            cs = {a};
+            ct = {b};
+            c = starts[i].first;
+        }
+        std::vector<int> ss = cs, tt = ct;
+        std::sort(ss.begin(), ss.end());
+        std::sort(tt.begin(), tt.end());
+        if (!seen.insert({ss, tt}).second) continue;
+        State st = empty_state();
+        const int id = accept_pair(st, cs, ct, c, true, false);
+        max_node_ = std::max(max_node_, c);
+        Pending p;
+        p.s = cs;
+        p.t = ct;
+        p.pair = id;
+        st.stack.push_back(std::move(p));
+        ++tree_nodes_;
+        start_states.push_back(std::move(st));
+    }
+    const int start_count = static_cast<int>(start_states.size());
+    for (auto it = start_states.rbegin(); it != start_states.rend(); ++it) dfs.push_back(std::move(*it));
+
+    while (!dfs.empty()) {
+        progress_.check();
+        State st = std::move(dfs.back());
+        dfs.pop_back();
+        if (st.stack.empty()) {
+            leaves_.push_back(std::move(st));
+            continue;
+        }
+        // Far beyond the bound: abandon unfinished branches once one candidate exists.
+        if (!leaves_.empty() && elapsed() > 3.0 * o_.max_seconds) {
+            stopped_ = true;
+            continue;
+        }
+        expand(std::move(st), dfs);
+    }
+
+    Correspondence best;
+    if (leaves_.empty()) {
+        best = result(empty_state());
+    } else {
+        std::set<std::vector<int>> unique;
+        double best_cost = std::numeric_limits<double>::infinity();
+        int best_leaf = 0;
+        for (size_t i = 0; i < leaves_.size(); ++i) {
+            if (!unique.insert(signature(leaves_[i])).second) continue;
+            // eq. 4.7, in logarithms: the product of many small factors underflows.
+            double cost = 0.0;
+            for (double cn : leaves_[i].node_costs)
+                cost += std::log10(std::max(o_.cost_floor, max_node_ > 0.0 ? cn / max_node_ : 1.0));
+            for (double cl : leaves_[i].link_costs)
+                cost += std::log10(std::max(o_.cost_floor, max_link_ > 0.0 ? cl / max_link_ : 1.0));
+            if (cost < best_cost) best_cost = cost, best_leaf = static_cast<int>(i);
+        }
+        best = result(leaves_[best_leaf]);
+        best.log10_leaf_cost = best_cost;
+        best.unique_leaves = static_cast<int>(unique.size());
+    }
+    best.leaves = static_cast<int>(leaves_.size());
+    best.tree_nodes_explored = tree_nodes_;
+    best.start_pairs = start_count;
+    best.stopped_early = stopped_;
+    best.max_node_cost = max_node_;
+    best.max_link_cost = max_link_;
+    return best;
+}
+
+}  // namespace
+
+Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& fs,
+                               const Skeleton& target, const SurfaceFunctions& ft,
+                               const CorrespondOptions& options, const Progress& progress,
+                               Report& report) {
+    StageTimer timer(report, "correspond");
+    const auto t0 = Clock::now();
+    Correspondence c;
+    if (source.links.empty() || target.links.empty()) {
+        report.warn("correspond_empty_skeleton",
+                    std::string("the ") + (source.links.empty() ? "source" : "target") +
+                        " skeleton has no links; nothing is matched");
+        c.source_node_match.assign(source.node_count(), -1);
+        c.target_node_match.assign(target.node_count(), -1);
+        c.source_link_match.assign(source.links.size(), {});
+        c.target_link_match.assign(target.links.size(), {});
+        for (int n = 0; n < source.node_count(); ++n) c.unmatched_source_nodes.push_back(n);
+        for (int n = 0; n < target.node_count(); ++n) c.unmatched_target_nodes.push_back(n);
+        for (size_t l = 0; l < source.links.size(); ++l) c.unmatched_source_links.push_back(static_cast<int>(l));
+        for (size_t l = 0; l < target.links.size(); ++l) c.unmatched_target_links.push_back(static_cast<int>(l));
+    } else {
+        const SkeletonGraph gs = build_graph(source, fs);
+        const SkeletonGraph gt = build_graph(target, ft);
+        Search search(gs, gt, options, progress, report);
+        c = search.run();
+    }
+    c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    report.set_counter("correspond.tree_nodes", c.tree_nodes_explored);
+    report.set_counter("correspond.leaves", c.leaves);
+    report.set_counter("correspond.node_pairs", static_cast<double>(c.node_pairs.size()));
+    report.set_counter("correspond.link_pairs", static_cast<double>(c.link_pairs.size()));
+    return c;
+}
+
+}  // namespace segtransfer
