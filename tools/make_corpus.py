@@ -198,7 +198,7 @@ def build():
         return "files/" + name
 
     def entry(name, what, expect, *, role="target", mesh=None, labels=None, options=None,
-              kind=None, message=None, warnings=(), blender="object", slow=False):
+              kind=None, message=None, warnings=(), blender="object", slow=False, module=None):
         e = {"name": name, "what": what, "role": role}
         if mesh:
             e["mesh"] = mesh
@@ -215,6 +215,8 @@ def build():
         e["blender"] = blender
         if slow:
             e["slow"] = True
+        if module:
+            e["module"] = module  # a different outcome through the Python module (a finding)
         entries.append(e)
 
     # the well-formed source and target every entry is paired with
@@ -432,7 +434,11 @@ def build():
     entry("labels_huge_value", "one face with segment 2000000000 (sparse values)", "ok",
           role="source",
           labels=put("labels_huge_value.seg", seg_text(src_labels[:-1] + [2000000000])),
-          blender="module")
+          blender="module",
+          # the Python binding caps label values at 1e9 (native/python/bind_mesh.cpp); its
+          # message wrongly says "(-1 or >= 0)": docs/reliability.md, open findings
+          module={"expect": "error", "error_kind": "input",
+                  "message": r"source_labels\[%d\] = 2000000000 is not a label" % (n - 1)})
     entry("labels_negative", "segment -5", "error", role="source",
           labels=put("labels_negative.seg", seg_text([-5] + src_labels[1:])), kind="io",
           message=r"labels_negative\.seg line 1: segment -5 is out of range", blender="module")
@@ -526,6 +532,33 @@ def build():
         "entries": entries,
     }
     return files, manifest
+
+
+def read_raw(path):
+    """(positions, polygons) of an OFF or OBJ file written by this script, read leniently: NaN,
+    inf, bad and repeated indices are kept as they are (for building the same data in Blender
+    or as arrays, where the strict readers would refuse the file)."""
+    text = Path(path).read_text()
+    pts, faces = [], []
+    if str(path).lower().endswith(".obj"):
+        for line in text.splitlines():
+            t = line.split()
+            if t and t[0] == "v":
+                pts.append(tuple(float(x) for x in t[1:4]))
+            elif t and t[0] == "f":
+                faces.append([int(x.split("/")[0]) - 1 for x in t[1:]])
+        return pts, faces
+    tokens = text.split()
+    nv, nf = int(tokens[1]), int(tokens[2])
+    at = 4
+    for _ in range(nv):
+        pts.append(tuple(float(x) for x in tokens[at:at + 3]))
+        at += 3
+    for _ in range(nf):
+        n = int(tokens[at])
+        faces.append([int(x) for x in tokens[at + 1:at + 1 + n]])
+        at += 1 + n
+    return pts, faces
 
 
 def main(argv=None):
