@@ -16,6 +16,14 @@ DEBIAN_PACKAGES=(
 )
 
 log() { printf '\033[1m[setup]\033[0m %s\n' "$*" >&2; }
+# pip into .venv with its chatter in a log, shown only when it fails.
+pip_install() {
+  if ! .venv/bin/python -m pip install -q --disable-pip-version-check "$@" >.venv/pip.log 2>&1; then
+    grep -v "is ignored: it is neither" .venv/pip.log | tail -20 >&2
+    log "pip install $* failed (full log: .venv/pip.log)"
+    exit 1
+  fi
+}
 
 missing=()
 for p in "${DEBIAN_PACKAGES[@]}"; do
@@ -38,14 +46,14 @@ fi
 if ! .venv/bin/python -c "import numpy, pytest, matplotlib, scipy" 2>/dev/null \
    || [ requirements.txt -nt .venv/.requirements-installed ]; then
   log "installing PyPI packages into .venv"
-  .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements.txt
+  pip_install -r requirements.txt
   touch .venv/.requirements-installed
 fi
 # The Blender 5.0 Python module for the add-on tests (requirements-blender.txt; 374 MB once).
 if ! .venv/bin/python -c "import importlib.util as u, sys; sys.exit(u.find_spec('bpy') is None)" 2>/dev/null \
    || [ requirements-blender.txt -nt .venv/.requirements-blender-installed ]; then
   log "installing the bpy module into .venv"
-  .venv/bin/python -m pip install -q --disable-pip-version-check -r requirements-blender.txt
+  pip_install -r requirements-blender.txt
   touch .venv/.requirements-blender-installed
 fi
 # Make `import segtransfer` work in the venv from the build tree.
@@ -57,10 +65,12 @@ echo "$ROOT/build/release/python" > "$site/segtransfer-build.pth"
 # Debian's CMake (the newer one on PATH elsewhere may be a pyenv shim).
 CMAKE=/usr/bin/cmake
 [ -x "$CMAKE" ] || CMAKE=cmake
+mkdir -p build
 if [ ! -f build/release/build.ninja ]; then
   log "configuring build/release"
   $CMAKE -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release \
-    -DPython_EXECUTABLE="$ROOT/.venv/bin/python" ${SEGTRANSFER_CMAKE_ARGS:-} >/dev/null
+    -DPython_EXECUTABLE="$ROOT/.venv/bin/python" ${SEGTRANSFER_CMAKE_ARGS:-} >build/configure.log 2>&1 \
+    || { tail -30 build/configure.log >&2; log "configure failed (build/configure.log)"; exit 1; }
 fi
 log "building build/release"
 if ! $CMAKE --build build/release -j"$(nproc)" >build/release/build.log 2>&1; then
