@@ -198,7 +198,8 @@ def build():
         return "files/" + name
 
     def entry(name, what, expect, *, role="target", mesh=None, labels=None, options=None,
-              kind=None, message=None, warnings=(), blender="object", slow=False, module=None):
+              kind=None, message=None, warnings=(), blender="object", slow=False, module=None,
+              blender_expect=None):
         e = {"name": name, "what": what, "role": role}
         if mesh:
             e["mesh"] = mesh
@@ -217,6 +218,8 @@ def build():
             e["slow"] = True
         if module:
             e["module"] = module  # a different outcome through the Python module (a finding)
+        if blender_expect:
+            e["blender_expect"] = blender_expect  # a different outcome in Blender (float32)
         entries.append(e)
 
     # the well-formed source and target every entry is paired with
@@ -307,7 +310,10 @@ def build():
             needle_faces.append(face)
     entry("needle_triangles", "each quad split with a sliver of aspect ratio ~1e7", "ok",
           mesh=put("needle_triangles.off", off_text(needle_pts, needle_faces)),
-          warnings=["inconsistent_orientation"])
+          warnings=["inconsistent_orientation"],
+          # Blender stores float32 coordinates: the 1e-7 offset is lost, the sliver is flat
+          blender_expect={"expect": "error", "error_kind": "input",
+                          "message": r"face \d+ has zero area"})
     # duplicated vertices: every face gets its own copies (a triangle soup), and unused copies
     dp, df = [], []
     for face in f[:60]:

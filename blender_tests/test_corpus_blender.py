@@ -1,0 +1,193 @@
+"""The bad-input corpus (native/tests/corpus) through the operator in headless Blender (3.4 and
+the bpy 5.0 module): for every entry the process survives, the operator reports, and a refused
+input leaves the file exactly as it was (snapshots before and after).
+
+How an entry reaches Blender is the manifest's ``blender`` field:
+- ``object``: the mesh is built as a Blender object exactly as in the file (NaN, non-manifold
+  edges, flipped faces and all), the labels become the source's parts, the operator runs;
+- ``arrays``: Blender cannot hold the mesh (an out-of-range or repeated index, a 2-corner face;
+  ``Mesh.validate`` would change it): the module's intake is called on the arrays in Blender;
+- ``module`` / ``file``: a problem of a file (labels, truncated, binary): the module's readers
+  and transfer run in Blender;
+- ``skip``: nothing to build (no faces; the 1M-face target; a duplicate of an OFF entry).
+"""
+
+import json
+import re
+import sys
+
+import bpy
+import numpy as np
+import pytest
+from conftest import ROOT
+from fixtures import link, select, set_face_maps_3x, snapshot_all
+
+from addon.blender import operators
+
+sys.path.insert(0, str(ROOT / "tools"))
+import make_corpus  # noqa: E402
+
+CORPUS = ROOT / "native" / "tests" / "corpus"
+MANIFEST = json.loads((CORPUS / "manifest.json").read_text())
+ENTRIES = [e for e in MANIFEST["entries"] if e["blender"] != "skip"]
+ERRORS = {"io": "IoError", "input": "InputError"}
+
+
+def run():
+    return bpy.ops.segtransfer.transfer("EXEC_DEFAULT", True)
+
+
+def messages(level):
+    return [t for lv, t in operators.last_run.get("messages", []) if lv == level]
+
+
+def build(name, path):
+    pts, faces = make_corpus.read_raw(path)
+    me = bpy.data.meshes.new(name)
+    me.from_pydata([tuple(p) for p in pts], [], [list(f) for f in faces])
+    me.update()
+    return link(bpy.data.objects.new(name, me))
+
+
+def module():
+    import segtransfer
+
+    return segtransfer
+
+
+def source_parts(entry, polygon_count):
+    """(labels 0..k-1 / -1, names) of the entry's source, as Blender parts."""
+    path = CORPUS / (entry["labels"] if entry["role"] == "source" else MANIFEST["source"]["labels"])
+    ids, names = module().read_labels(str(path), polygon_count)
+    ids = np.asarray(ids)
+    if not names:  # a .seg: name the values
+        values = sorted(set(ids[ids >= 0].tolist()))
+        remap = {v: k for k, v in enumerate(values)}
+        ids = np.array([remap.get(v, -1) for v in ids.tolist()], np.int32)
+        names = [f"segment {v}" for v in values]
+    return ids.astype(np.int32), list(names)
+
+
+def set_named_parts(obj, labels, names):
+    """Face maps on 3.x; on 4.x+ what Blender's conversion makes of them: INT ``face_maps`` + a
+    BOOLEAN per map, renamed ``.temp_face_map_<k>`` where the name is taken (``position``)."""
+    if bpy.app.version < (4, 0, 0):
+        set_face_maps_3x(obj, labels, names)
+        return names
+    me = obj.data
+    me.attributes.new("face_maps", "INT", "FACE").data.foreach_set("value", labels)
+    expected = []
+    for k, name in enumerate(names):
+        # a taken or reserved name (material_index must be INT) gives None
+        attr = None if me.attributes.get(name) is not None else \
+            me.attributes.new(name, "BOOLEAN", "FACE")
+        expected.append(name if attr is not None else f"face_map_{k}")
+        if attr is None:
+            attr = me.attributes.new(f".temp_face_map_{k}", "BOOLEAN", "FACE")
+        attr.data.foreach_set("value", labels == k)
+    return expected
+
+
+# The add-on (addon/core/parts.py) names a converted face map after any BOOLEAN face attribute
+# true on exactly its faces, Blender's own included: a part covering every face is called
+# ".select_poly" when all faces are selected. Strict: this fails once it is fixed.
+NAMES_FROM_BLENDER_ATTRIBUTES = pytest.mark.xfail(
+    bpy.app.version >= (4, 0, 0), strict=True,
+    reason="4.x+: a part's name is taken from Blender's .select_poly (docs/reliability.md)")
+
+
+def object_entries():
+    return [pytest.param(e, marks=NAMES_FROM_BLENDER_ATTRIBUTES) if e["name"] == "labels_all_one"
+            else e for e in ENTRIES if e["blender"] == "object"]
+
+
+@pytest.mark.parametrize("entry", object_entries(), ids=[e["name"] for e in ENTRIES if e["blender"] == "object"])
+def test_operator_on_corpus_object(entry, monkeypatch):
+    as_target = entry["role"] == "target"
+    src_file = CORPUS / (MANIFEST["source"]["mesh"] if as_target
+                         else entry.get("mesh", MANIFEST["source"]["mesh"]))
+    tgt_file = CORPUS / (entry["mesh"] if as_target else MANIFEST["target"]["mesh"])
+    source = build("Source", src_file)
+    target = build("Target", tgt_file)
+    target.location = (4, 0, 0)
+    labels, names = source_parts(entry, len(source.data.polygons))
+    names = set_named_parts(source, labels, names)
+    bystander = build("Bystander", CORPUS / MANIFEST["target"]["mesh"])
+    bpy.context.scene.segtransfer.preset = "default"
+    if entry.get("options"):  # e.g. intake.allow_non_manifold, as a user preset would hold it
+        from addon.blender import job as J
+
+        real = J._options
+        monkeypatch.setattr(J, "_options",
+                            lambda settings, mod: {**real(settings, mod), **entry["options"]})
+    select(source, [target])
+    before = snapshot_all()
+    try:
+        result, raised = run(), ""
+    except RuntimeError as e:  # an ERROR report reaches a Python caller as RuntimeError
+        result, raised = None, str(e)
+    after = snapshot_all()
+    errors = messages("ERROR")
+    # the operator reported, and the other objects are untouched either way
+    assert operators.last_run.get("messages"), "no report"
+    assert after["Source"] == before["Source"]
+    assert after["Bystander"] == before["Bystander"]
+    entry = {**entry, **entry.get("blender_expect", {})}
+    if entry["expect"] == "error":
+        assert errors, operators.last_run["messages"]
+        assert after == before
+        if as_target:
+            # the world transform spreads a NaN over every axis (NaN * 0 is NaN), so Blender's
+            # message names the first axis, not the one in the data: docs/reliability.md
+            pattern = re.sub(r"\\\((-?inf|nan) in [xyz]\\\)", r"\\((-?inf|nan) in [xyz]\\)",
+                             entry["message"])
+            assert any(re.search(pattern, m) for m in errors), (pattern, errors)
+        return
+    assert result == {"FINISHED"} and not raised, (raised, errors)
+    assert not errors, errors
+    assert after["Target"] != before["Target"]  # the parts were written
+    assert len(target.vertex_groups) <= len(names)
+    assert set(g.name for g in target.vertex_groups) <= set(names)
+
+
+def arrays_entries():
+    return [e for e in ENTRIES if e["blender"] == "arrays"]
+
+
+@pytest.mark.parametrize("entry", arrays_entries(), ids=[e["name"] for e in arrays_entries()])
+def test_module_on_corpus_arrays_in_blender(entry):
+    st = module()
+    pts, faces = make_corpus.read_raw(CORPUS / entry["mesh"])
+    sizes = np.array([len(f) for f in faces], np.int32)
+    idx = np.array([v for f in faces for v in f], np.int64)
+    with pytest.raises(st.InputError, match=entry["message"]):
+        st.Mesh(np.array(pts, np.float64), idx, sizes)
+
+
+def file_entries():
+    return [e for e in ENTRIES if e["blender"] in ("module", "file")]
+
+
+@pytest.mark.parametrize("entry", file_entries(), ids=[e["name"] for e in file_entries()])
+def test_module_on_corpus_files_in_blender(entry):
+    st = module()
+    entry = {**entry, **entry.get("module", {})}
+    as_target = entry["role"] == "target"
+    src = CORPUS / (MANIFEST["source"]["mesh"] if as_target
+                    else entry.get("mesh", MANIFEST["source"]["mesh"]))
+    tgt = CORPUS / (entry["mesh"] if as_target else MANIFEST["target"]["mesh"])
+    lab = CORPUS / (entry["labels"] if not as_target else MANIFEST["source"]["labels"])
+    before = snapshot_all()
+    try:
+        s = st.read_mesh(str(src))
+        ids, names = st.read_labels(str(lab), s.polygon_count)
+        t = st.read_mesh(str(tgt))
+        out, report = st.transfer(s, ids, [t], names=names)
+    except st.Error as e:
+        assert entry["expect"] == "error", e
+        assert type(e).__name__ == ERRORS[entry["error_kind"]]
+        assert re.search(entry["message"], str(e)), (entry["message"], str(e))
+    else:
+        assert entry["expect"] == "ok", report
+        assert out[0] is not None and len(out[0]) == t.polygon_count
+    assert snapshot_all() == before
