@@ -82,3 +82,28 @@ inline Skeleton polyline_skeleton(const Mesh& mesh, const std::vector<std::vecto
 }
 
 }  // namespace segtransfer::test
+
+namespace segtransfer::test {
+
+// The ring of a surface of revolution (about z) whose height is nearest to z, sorted by angle.
+inline std::vector<int> ring_near(const Mesh& m, double z) {
+    double best = 1e300;
+    for (const Vec3& p : m.positions) best = std::min(best, std::abs(p.z() - z));
+    std::vector<int> ring;
+    for (int v = 0; v < m.vertex_count(); ++v)
+        if (std::abs(std::abs(m.positions[v].z() - z) - best) < 1e-9 &&
+            std::hypot(m.positions[v].x(), m.positions[v].y()) > 1e-9)
+            ring.push_back(v);
+    // Only one side of z (the nearest ring may have a mirror at the same distance).
+    const double zr = m.positions[ring.front()].z();
+    ring.erase(std::remove_if(ring.begin(), ring.end(),
+                              [&](int v) { return std::abs(m.positions[v].z() - zr) > 1e-9; }),
+               ring.end());
+    std::sort(ring.begin(), ring.end(), [&](int a, int b) {
+        return std::atan2(m.positions[a].y(), m.positions[a].x()) <
+               std::atan2(m.positions[b].y(), m.positions[b].x());
+    });
+    return ring;
+}
+
+}  // namespace segtransfer::test
