@@ -12,5 +12,7 @@ void add_transfer_command(CLI::App& app);
 void add_eval_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_options_command(CLI::App& app);
+void add_skeleton_command(CLI::App& app);
+void add_match_command(CLI::App& app);
 
 }  // namespace segtransfer::cli

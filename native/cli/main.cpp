@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
     segtransfer::cli::add_eval_command(app);
     segtransfer::cli::add_bench_command(app);
     segtransfer::cli::add_options_command(app);
+    segtransfer::cli::add_skeleton_command(app);
+    segtransfer::cli::add_match_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::RuntimeError& e) {  // a verb finished with a failure it already reported

@@ -21,10 +21,13 @@ struct CorrespondOptions {
     double t_n = 0.02;      //!< a next node pair or cluster pair is accepted when its C_node is below this (4.3.3; thesis 0.02-0.08)
     int k = 8;              //!< pieces of a link's volume descriptor (4.3.1; thesis 5-10)
     double t_d = 0.05;      //!< node clustering distance / bounding-box diagonal (4.3.3)
+    double t_r = 1.5;       //!< node clustering also takes junctions within this x the node's radius (ours: a joint split in two inside one thick body part)
     double epsilon = 0.01;  //!< added to C_struct so two terminals do not cost zero (eq. 4.3)
     double cluster_threshold = 0.25;  //!< link clustering stops when the closest two clusters' volume descriptors differ by more than this x their mean length (average linkage)
     double link_vector_radius = 1.0;  //!< local link vectors are cut at this x the node's inscribed-ball radius (4.3.2)
     double planar_tolerance = 0.1;    //!< smallest / largest singular value of A_pq below which the link vectors are coplanar: a reflection cannot be told from a rotation, so the nearest proper rotation is used instead of rejecting (4.3.2)
+    double orientation_prior = 0.25;  //!< weight (per link vector) of the previous node pair's rotation in the rotation fit: keeps left and right consistent where a node's links are coplanar (ours)
+    double volume_weight = 1.0;       //!< C_link is multiplied by 1 + this x the mean relative volume-descriptor difference of the matched links (ours; 0 = thesis)
     int max_start_pairs = 4;          //!< most start pairs explored (the lowest C_node below t_in; the best one when none is)
     double branch_tolerance = 0.5;    //!< a link correspondence costing at most (1 + this) x the best at its node pair is explored as a branch of the tree (4.1)
     int max_branches = 3;             //!< most branches from one tree node
@@ -33,9 +36,10 @@ struct CorrespondOptions {
     int max_link_assignments = 40320; //!< most link correspondences enumerated at one node pair (8!)
     double cost_floor = 1e-6;         //!< normalised costs below this count as this in the leaf product (eq. 4.7)
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k, t_d, epsilon,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k, t_d, t_r, epsilon,
                                                 cluster_threshold, link_vector_radius,
-                                                planar_tolerance, max_start_pairs,
+                                                planar_tolerance, orientation_prior,
+                                                volume_weight, max_start_pairs,
                                                 branch_tolerance, max_branches, max_tree_nodes,
                                                 max_seconds, max_link_assignments, cost_floor)
 

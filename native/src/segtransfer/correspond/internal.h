@@ -22,6 +22,7 @@ struct HalfLink {
 //! A skeleton seen as a graph of key nodes (link ends) joined by links, with per-node features.
 struct SkeletonGraph {
     const Skeleton* s = nullptr;
+    double mean_msp = 1.0;           //!< length-weighted mean node MSP (descriptor scale)
     std::vector<double> link_length;
     double total_length = 0.0;       //!< sum of link lengths (> 0)
     std::vector<double> node_agd;    //!< mean normalised AGD of the owned vertices
@@ -68,10 +69,11 @@ double struct_cost(std::vector<double> a, std::vector<double> b, double epsilon)
 double node_cost(const SkeletonGraph& gs, const std::vector<int>& cs, const SkeletonGraph& gt,
                  const std::vector<int>& ct, double epsilon);
 
-//! Junctions within `radius` of `seed` reachable from it through such junctions (4.3.3),
-//! never entering a blocked node; `seed` first. A terminal seed is a cluster of one.
+//! Junctions within max(`radius`, `radius_factor` x the seed's radius) of `seed` reachable from
+//! it through such junctions (4.3.3), never entering a blocked node; `seed` first. A terminal
+//! seed is a cluster of one.
 std::vector<int> cluster_around(const SkeletonGraph& g, int seed, double radius,
-                                const std::vector<char>& blocked);
+                                double radius_factor, const std::vector<char>& blocked);
 
 //! Volume descriptor (4.3.1): mean MSP of k equal pieces of the longest path behind h.
 Eigen::VectorXd volume_descriptor(const SkeletonGraph& g, const std::vector<int>& cluster,
@@ -92,8 +94,10 @@ Eigen::Vector3d local_vector(const SkeletonGraph& g, const HalfLink& h,
 
 //! Best rotation R minimising sum |R q_i - p_i|^2 (shape matching, polar decomposition of
 //! A_pq). Returns false when R would be a reflection of a non-coplanar configuration.
+//! `apq_extra` is added to A_pq (the orientation prior, weighted).
 bool fit_rotation(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q,
-                  double planar_tolerance, Eigen::Matrix3d& rotation);
+                  const Eigen::Matrix3d& apq_extra, double planar_tolerance,
+                  Eigen::Matrix3d& rotation);
 
 //! ang of eq. 4.4 for unit vectors: acos(p . R q) / pi.
 double angle_cost(const Eigen::Vector3d& p, const Eigen::Vector3d& rq);
@@ -104,6 +108,7 @@ struct LinkSide {
     std::vector<double> sizes;               //!< sub-skeleton sizes (unsorted, 4.3.2)
     std::vector<Eigen::Vector3d> vectors;    //!< unit local vectors
     std::vector<int> cluster;                //!< link cluster id per link (4.3.1)
+    std::vector<Eigen::VectorXd> descriptors;  //!< volume descriptors over the skeleton's mean MSP
     bool has_in = false;                     //!< the link the search arrived by is known
     Eigen::Vector3d in_vector = Eigen::Vector3d::Zero();  //!< its local vector (a fixed pair)
 };
@@ -113,13 +118,17 @@ struct Assignment {
     std::vector<int> map;        //!< per source link: index of its target link, or -1
     std::vector<double> angles;  //!< per source link: ang (eq. 4.4), or 0
     double c_struct = 0.0, c_spatial = 0.0, cost = 0.0;  //!< eqs. 4.3, 4.5, 4.6
+    double c_volume = 0.0;       //!< mean relative volume-descriptor difference of the pairs
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  //!< target -> source
 };
 
 //! Every cluster-respecting, reflection-free correspondence of the smaller side's links into
 //! the larger side's, cheapest first. `fallback` is set when no correspondence respected the
 //! clusters (then all are considered); `truncated` when max_link_assignments cut enumeration.
+//! `prior` (or null) is the rotation of the node pair the search came from: it settles the
+//! orientation where the link vectors alone cannot (coplanar links).
 std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
-                                    const CorrespondOptions& options, bool& fallback,
-                                    bool& truncated);
+                                    const CorrespondOptions& options, const Eigen::Matrix3d* prior,
+                                    bool& fallback, bool& truncated);
 
 }  // namespace segtransfer::correspond_detail

@@ -56,8 +56,9 @@ Eigen::Vector3d local_vector(const SkeletonGraph& g, const HalfLink& h,
 }
 
 bool fit_rotation(const std::vector<Eigen::Vector3d>& p, const std::vector<Eigen::Vector3d>& q,
-                  double planar_tolerance, Eigen::Matrix3d& rotation) {
-    Eigen::Matrix3d apq = Eigen::Matrix3d::Zero();
+                  const Eigen::Matrix3d& apq_extra, double planar_tolerance,
+                  Eigen::Matrix3d& rotation) {
+    Eigen::Matrix3d apq = apq_extra;
     for (size_t i = 0; i < p.size(); ++i) apq += p[i] * q[i].transpose();
     // Polar decomposition A_pq = R S through the SVD: R = U V^T.
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(apq, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -89,8 +90,8 @@ bool grouped(const std::vector<int>& cluster, int i) {
 }  // namespace
 
 std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
-                                    const CorrespondOptions& options, bool& fallback,
-                                    bool& truncated) {
+                                    const CorrespondOptions& options, const Eigen::Matrix3d* prior,
+                                    bool& fallback, bool& truncated) {
     fallback = false;
     truncated = false;
     const bool source_small = s.links.size() <= t.links.size();
@@ -111,8 +112,12 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
             p.push_back(source_small ? a : b);
             q.push_back(source_small ? b : a);
         }
+        // The prior enters A_pq as pairs (R_prior e_i, e_i): sum_i R_prior e_i e_i^T = R_prior.
+        const Eigen::Matrix3d extra =
+            prior ? Eigen::Matrix3d(options.orientation_prior * static_cast<double>(p.size()) * *prior)
+                  : Eigen::Matrix3d::Zero();
         Eigen::Matrix3d r;
-        if (!fit_rotation(p, q, allow_reflection ? 2.0 : options.planar_tolerance, r)) return;
+        if (!fit_rotation(p, q, extra, allow_reflection ? 2.0 : options.planar_tolerance, r)) return;
         Assignment a;
         a.map.assign(s.links.size(), -1);
         a.angles.assign(s.links.size(), 0.0);
@@ -128,6 +133,15 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
         // Unmatched links of the larger side count in full (the tail of eq. 4.3).
         for (int j = 0; j < ny; ++j)
             if (!y_used[j]) (source_small ? gt : gs).push_back(y.sizes[j]), (source_small ? gs : gt).push_back(0.0);
+        double volume = 0.0;
+        for (int i = 0; i < nx; ++i) {
+            const Eigen::VectorXd& da = x.descriptors[i];
+            const Eigen::VectorXd& db = y.descriptors[xy[i]];
+            const double norm = 0.5 * (da.norm() + db.norm());
+            volume += norm > 0.0 ? (da - db).norm() / norm : 0.0;
+        }
+        a.c_volume = volume / nx;
+        a.rotation = r;
         double spatial = 0.0;
         size_t k = 0;
         if (s.has_in && t.has_in) {
@@ -142,7 +156,8 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
         }
         a.c_struct = struct_cost(gs, gt, options.epsilon);
         a.c_spatial = spatial;
-        a.cost = a.c_struct * a.c_spatial;  // eq. 4.6
+        // eq. 4.6, times a volume term (ours): matched links should have alike MSP profiles.
+        a.cost = a.c_struct * a.c_spatial * (1.0 + options.volume_weight * a.c_volume);
         out.push_back(std::move(a));
     };
 

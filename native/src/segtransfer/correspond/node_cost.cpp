@@ -73,6 +73,17 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
         g.leaving[b].push_back({l, false, b, a});
     }
     if (!(g.total_length > 0.0)) g.total_length = 1.0;
+    // Mean MSP along the links, to compare volume descriptors of differently sized meshes.
+    double msp_sum = 0.0, msp_len = 0.0;
+    for (int l = 0; l < static_cast<int>(s.links.size()); ++l) {
+        const auto& nodes = s.links[l].nodes;
+        for (size_t i = 1; i < nodes.size(); ++i) {
+            const double len = (s.nodes[nodes[i]].position - s.nodes[nodes[i - 1]].position).norm();
+            msp_sum += 0.5 * len * (g.node_msp[nodes[i]] + g.node_msp[nodes[i - 1]]);
+            msp_len += len;
+        }
+    }
+    g.mean_msp = msp_len > 0.0 && msp_sum > 0.0 ? msp_sum / msp_len : 1.0;
     std::vector<char> is_end(n, 0);
     for (const auto& l : s.links)
         if (!l.nodes.empty()) is_end[l.nodes.front()] = is_end[l.nodes.back()] = 1;
@@ -244,9 +255,10 @@ double node_cost(const SkeletonGraph& gs, const std::vector<int>& cs, const Skel
 }
 
 std::vector<int> cluster_around(const SkeletonGraph& g, int seed, double radius,
-                                const std::vector<char>& blocked) {
+                                double radius_factor, const std::vector<char>& blocked) {
     std::vector<int> cluster{seed};
     if (!g.is_junction(seed)) return cluster;
+    radius = std::max(radius, radius_factor * g.s->nodes[seed].radius);
     const Vec3& centre = g.s->nodes[seed].position;
     std::vector<char> in(g.node_count(), 0);
     in[seed] = 1;

@@ -6,6 +6,8 @@
 #include "segtransfer/correspond/internal.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -23,6 +25,8 @@ struct Pending {
     HalfLink s_in, t_in;    // the links the search arrived by, leaving the pair backwards
     bool has_in = false;
     int pair = -1;          // index of the key pair
+    bool has_rotation = false;
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // of the pair the search came from
 };
 
 struct PathMatch {
@@ -81,7 +85,7 @@ private:
     int accept_pair(State& st, std::vector<int> cs, std::vector<int> ct, double cost, bool start,
                     bool extended) const;
     void next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int from_pair, double cost,
-                   double angle);
+                   double angle, const Eigen::Matrix3d& rotation);
     void expand(State st, std::vector<State>& dfs);
     Correspondence result(const State& st) const;
 };
@@ -134,7 +138,7 @@ bool has_free_links(const SkeletonGraph& g, const std::vector<int>& cluster,
 }
 
 void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int from_pair,
-                       double cost, double angle) {
+                       double cost, double angle, const Eigen::Matrix3d& rotation) {
     st.s_link_used[hs.link] = 1;
     st.t_link_used[ht.link] = 1;
     PathMatch m;
@@ -154,8 +158,8 @@ void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int fr
     const std::vector<char> bs = owned_mask(st.s_owner), bt = owned_mask(st.t_owner);
     auto try_pair = [&](int u, int v, std::vector<int>& cu, std::vector<int>& cv, double& c) {
         // Node clustering whatever the raw cost (4.3.3), then the raw pair.
-        cu = cluster_around(gs_, u, td_s_, bs);
-        cv = cluster_around(gt_, v, td_t_, bt);
+        cu = cluster_around(gs_, u, td_s_, o_.t_r, bs);
+        cv = cluster_around(gt_, v, td_t_, o_.t_r, bt);
         c = node_cost(gs_, cu, gt_, cv, o_.epsilon);
         if (c < o_.t_n) return true;
         if (cu.size() == 1 && cv.size() == 1) return false;
@@ -211,6 +215,8 @@ void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int fr
     p.t_in = reversed(m.t_path.back());
     p.has_in = true;
     p.pair = id;
+    p.has_rotation = true;
+    p.rotation = rotation;
     st.paths.push_back(std::move(m));
     if (has_free_links(gs_, p.s, st.s_link_used) && has_free_links(gt_, p.t, st.t_link_used))
         st.stack.push_back(std::move(p));
@@ -234,9 +240,10 @@ LinkSide link_side(const SkeletonGraph& g, const std::vector<int>& cluster,
     std::vector<Eigen::VectorXd> descriptors;
     for (const HalfLink& h : side.links) {
         side.vectors.push_back(local_vector(g, h, origin, radius));
-        descriptors.push_back(volume_descriptor(g, cluster, h, o.k));
+        descriptors.push_back(volume_descriptor(g, cluster, h, o.k) / g.mean_msp);
     }
     side.cluster = cluster_links(descriptors, o.cluster_threshold);
+    side.descriptors = std::move(descriptors);
     if (p.has_in) {
         side.has_in = true;
         side.in_vector = local_vector(g, source ? p.s_in : p.t_in, origin, radius);
@@ -252,7 +259,8 @@ void Search::expand(State st, std::vector<State>& dfs) {
     bool fallback = false, truncated = false;
     std::vector<Assignment> options =
         s.links.empty() || t.links.empty() ? std::vector<Assignment>{}
-                                           : match_links(s, t, o_, fallback, truncated);
+                                           : match_links(s, t, o_, p.has_rotation ? &p.rotation : nullptr,
+                                                         fallback, truncated);
     if (truncated && !stopped_) {
         stopped_ = true;
         report_.warn("correspond_stopped_early",
@@ -272,6 +280,18 @@ void Search::expand(State st, std::vector<State>& dfs) {
         return;
     }
     for (const Assignment& a : options) max_link_ = std::max(max_link_, a.cost);
+    if (std::getenv("ST_CORR_DEBUG")) {
+        std::fprintf(stderr, "pair %d (s%d t%d) clusters s:", p.pair, p.s[0], p.t[0]);
+        for (int c : s.cluster) std::fprintf(stderr, " %d", c);
+        std::fprintf(stderr, " t:");
+        for (int c : t.cluster) std::fprintf(stderr, " %d", c);
+        std::fprintf(stderr, "\n");
+        for (size_t i = 0; i < options.size() && i < 6; ++i) {
+            std::fprintf(stderr, "  cost %.5f struct %.4f spatial %.4f vol %.3f map", options[i].cost, options[i].c_struct, options[i].c_spatial, options[i].c_volume);
+            for (size_t j = 0; j < s.links.size(); ++j) std::fprintf(stderr, " s%d->t%d", s.links[j].link, options[i].map[j] >= 0 ? t.links[options[i].map[j]].link : -1);
+            std::fprintf(stderr, "\n");
+        }
+    }
     size_t branches = 1;
     while (branches < options.size() && static_cast<int>(branches) < o_.max_branches &&
            options[branches].cost <= options[0].cost * (1.0 + o_.branch_tolerance) &&
@@ -288,7 +308,7 @@ void Search::expand(State st, std::vector<State>& dfs) {
             const HalfLink& hs = s.links[i];
             const HalfLink& ht = t.links[a.map[i]];
             if (child.s_link_used[hs.link] || child.t_link_used[ht.link]) continue;  // taken by an earlier extension
-            next_pair(child, hs, ht, p.pair, a.cost, a.angles[i]);
+            next_pair(child, hs, ht, p.pair, a.cost, a.angles[i], a.rotation);
         }
         for (double c : child.node_costs) max_node_ = std::max(max_node_, c);
         dfs.push_back(std::move(child));
@@ -429,8 +449,8 @@ Correspondence Search::run() {
     std::vector<State> start_states;
     for (size_t i = 0; i < count; ++i) {
         const auto [a, b] = starts[i].second;
-        std::vector<int> cs = cluster_around(gs_, a, td_s_, none_s);
-        std::vector<int> ct = cluster_around(gt_, b, td_t_, none_t);
+        std::vector<int> cs = cluster_around(gs_, a, td_s_, o_.t_r, none_s);
+        std::vector<int> ct = cluster_around(gt_, b, td_t_, o_.t_r, none_t);
         double c = node_cost(gs_, cs, gt_, ct, o_.epsilon);
         if (!(c < o_.t_n) || (cs.size() == 1 && ct.size() == 1)) {
             cs = {a};
@@ -486,6 +506,13 @@ Correspondence Search::run() {
                 cost += std::log10(std::max(o_.cost_floor, max_node_ > 0.0 ? cn / max_node_ : 1.0));
             for (double cl : leaves_[i].link_costs)
                 cost += std::log10(std::max(o_.cost_floor, max_link_ > 0.0 ? cl / max_link_ : 1.0));
+            if (std::getenv("ST_CORR_DEBUG")) {
+                std::fprintf(stderr, "leaf %zu: log10 %.3f nodes", i, cost);
+                for (double cn : leaves_[i].node_costs) std::fprintf(stderr, " %.5f", cn);
+                std::fprintf(stderr, " links");
+                for (double cl : leaves_[i].link_costs) std::fprintf(stderr, " %.5f", cl);
+                std::fprintf(stderr, "\n");
+            }
             if (cost < best_cost) best_cost = cost, best_leaf = static_cast<int>(i);
         }
         best = result(leaves_[best_leaf]);

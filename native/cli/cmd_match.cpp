@@ -1,0 +1,248 @@
+// `segtransfer match SOURCE_MESH TARGET_MESH --out FILE.json [--picture FILE.png]`: the skeleton
+// correspondence of two meshes as JSON (both skeletons, node and link pairs, what is unmatched,
+// every cost, the tree nodes explored). `segtransfer match --psb DIR`: the correspondence
+// benchmark over the unpacked Princeton Segmentation Benchmark: per category, the share of
+// matched source skeleton length whose part label equals its matched target node's.
+
+#include "commands.h"
+#include "common.h"
+
+#include "segtransfer/core/errors.h"
+#include "segtransfer/correspond/correspond.h"
+#include "segtransfer/mesh/intake.h"
+#include "segtransfer/mesh/io.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace segtransfer::cli {
+
+// Defined in cmd_skeleton.cpp.
+struct SkeletonStageOptions {
+    IntakeOptions intake;
+    AnalysisOptions analysis;
+    SkeletonOptions skeleton;
+    CorrespondOptions correspond;
+};
+SkeletonStageOptions resolve_stage_options(const std::string& preset,
+                                           const std::vector<std::string>& sets);
+bool render_picture(const std::string& json_path, const std::string& png_path);
+struct Skeletonised {
+    Mesh mesh;
+    SurfaceFunctions functions;
+    Skeleton skeleton;
+};
+Skeletonised skeletonise(const std::string& path, const SkeletonStageOptions& o,
+                         const Progress& progress, Report& report);
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct MatchArgs {
+    std::string source;
+    std::string target;
+    std::string out;
+    std::string picture;
+    std::string preset;
+    std::vector<std::string> sets;
+    std::string psb;
+    std::vector<std::string> categories;
+    int limit = 0;
+};
+
+// The 12 categories the thesis' method is meant for (issue 11's goal).
+const std::vector<std::string> kArticulated = {"Human", "FourLeg", "Ant",     "Teddy",
+                                               "Armadillo", "Bird", "Fish", "Octopus",
+                                               "Hand",  "Plier",   "Airplane", "Chair"};
+
+void run_pair(const MatchArgs& a) {
+    const SkeletonStageOptions o = resolve_stage_options(a.preset, a.sets);
+    Report report;
+    const Progress progress(terminal_progress("match"), nullptr);
+    const Skeletonised s = skeletonise(a.source, o, progress, report);
+    const Skeletonised t = skeletonise(a.target, o, progress, report);
+    const Correspondence c = match_skeletons(s.skeleton, s.functions, t.skeleton, t.functions,
+                                             o.correspond, progress, report);
+    nlohmann::json j = correspondence_to_json(s.skeleton, t.skeleton, c);
+    j["report"] = report.to_json();
+    write_text_file_atomic(a.out, j.dump(1) + "\n");
+    if (!a.picture.empty()) render_picture(a.out, a.picture);
+    std::printf("%zu key node pairs, %zu link pairs, unmatched links %zu source / %zu target, "
+                "%d tree nodes, %.1f ms%s -> %s\n",
+                c.key_pairs.size(), c.link_pairs.size(), c.unmatched_source_links.size(),
+                c.unmatched_target_links.size(), c.tree_nodes_explored, 1000.0 * c.seconds,
+                c.stopped_early ? " (stopped early)" : "", a.out.c_str());
+}
+
+struct Model {
+    int id = 0;
+    Skeletonised s;
+    std::vector<int> node_labels;  // per skeleton node, category-wide label values
+};
+
+std::vector<int> category_ids(const fs::path& psb, const std::string& category) {
+    std::vector<int> ids;
+    const fs::path dir = psb / "labels" / category;
+    if (!fs::is_directory(dir))
+        throw InputError(dir.string() + ": no such category folder (is --psb the unpacked benchmark?)");
+    for (const auto& entry : fs::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        const auto us = name.find("_labels.txt");
+        if (us == std::string::npos) continue;
+        try {
+            ids.push_back(std::stoi(name.substr(0, us)));
+        } catch (const std::exception&) {
+        }
+    }
+    std::sort(ids.begin(), ids.end());
+    return ids;
+}
+
+Model load_model(const fs::path& psb, const std::string& category, int id,
+                 const SkeletonStageOptions& o, std::map<std::string, int>& names) {
+    Model m;
+    m.id = id;
+    Report report;
+    m.s = skeletonise((psb / "off" / (std::to_string(id) + ".off")).string(), o, Progress(), report);
+    const fs::path lp = psb / "labels" / category / (std::to_string(id) + "_labels.txt");
+    const Labels l = read_labels_file(lp.string(), m.s.mesh.polygon_count);
+    std::vector<int> ids(l.ids.size(), -1);
+    for (size_t f = 0; f < l.ids.size(); ++f) {
+        if (l.ids[f] < 0) continue;
+        const std::string& name = l.names[l.ids[f]];
+        auto it = names.emplace(name, static_cast<int>(names.size())).first;
+        ids[f] = it->second;
+    }
+    m.node_labels =
+        majority_node_labels(m.s.skeleton, m.s.mesh, triangle_labels_from_polygons(m.s.mesh, ids));
+    return m;
+}
+
+struct Row {
+    std::string category;
+    int pairs = 0;
+    double agreement = 0, agreement_min = 1, matched = 0, tree = 0, tree_max = 0, ms = 0,
+           ms_max = 0;
+    int stopped = 0;
+};
+
+void run_psb(const MatchArgs& a) {
+    const SkeletonStageOptions o = resolve_stage_options(a.preset, a.sets);
+    const fs::path psb = a.psb;
+    std::vector<std::string> categories = a.categories;
+    if (categories.empty()) {
+        if (!fs::is_directory(psb / "labels"))
+            throw InputError(a.psb + ": no labels/ folder (unpack the benchmark, see ../shared/psb/README.md)");
+        for (const auto& e : fs::directory_iterator(psb / "labels"))
+            if (e.is_directory()) categories.push_back(e.path().filename().string());
+        std::sort(categories.begin(), categories.end());
+    }
+    std::ostringstream tsv;
+    tsv << "category\tpairs\tagreement\tagreement_min\tmatched_fraction\ttree_nodes\ttree_nodes_max"
+           "\tms_per_pair\tms_max\tstopped_early\n";
+    std::printf("%-10s %5s %9s %8s %8s %6s %6s %8s %8s\n", "category", "pairs", "agreement",
+                "min", "matched", "tree", "max", "ms/pair", "ms max");
+    std::vector<Row> rows;
+    for (const std::string& category : categories) {
+        std::vector<int> ids = category_ids(psb, category);
+        if (ids.size() < 2) continue;
+        if (a.limit > 0 && static_cast<int>(ids.size()) > a.limit + 1) ids.resize(a.limit + 1);
+        std::map<std::string, int> names;
+        const Model source = load_model(psb, category, ids[0], o, names);
+        Row r;
+        r.category = category;
+        for (size_t i = 1; i < ids.size(); ++i) {
+            Model target;
+            try {
+                target = load_model(psb, category, ids[i], o, names);
+            } catch (const Error& e) {
+                std::cerr << "segtransfer: " << category << " " << ids[i] << ": " << e.what() << "\n";
+                continue;
+            }
+            Report report;
+            const auto t0 = std::chrono::steady_clock::now();
+            const Correspondence c = match_skeletons(source.s.skeleton, source.s.functions,
+                                                     target.s.skeleton, target.s.functions,
+                                                     o.correspond, Progress(), report);
+            const double ms =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            const CorrespondenceScore sc = score_correspondence(
+                source.s.skeleton, target.s.skeleton, c, source.node_labels, target.node_labels);
+            ++r.pairs;
+            r.agreement += sc.agreement;
+            r.agreement_min = std::min(r.agreement_min, sc.agreement);
+            r.matched += sc.matched_fraction;
+            r.tree += c.tree_nodes_explored;
+            r.tree_max = std::max<double>(r.tree_max, c.tree_nodes_explored);
+            r.ms += ms;
+            r.ms_max = std::max(r.ms_max, ms);
+            r.stopped += c.stopped_early;
+        }
+        if (r.pairs == 0) continue;
+        const double n = r.pairs;
+        r.agreement /= n, r.matched /= n, r.tree /= n, r.ms /= n;
+        std::printf("%-10s %5d %9.3f %8.3f %8.3f %6.1f %6.0f %8.2f %8.2f\n", category.c_str(),
+                    r.pairs, r.agreement, r.agreement_min, r.matched, r.tree, r.tree_max, r.ms,
+                    r.ms_max);
+        std::fflush(stdout);
+        tsv << category << '\t' << r.pairs << '\t' << r.agreement << '\t' << r.agreement_min << '\t'
+            << r.matched << '\t' << r.tree << '\t' << r.tree_max << '\t' << r.ms << '\t' << r.ms_max
+            << '\t' << r.stopped << '\n';
+        rows.push_back(r);
+    }
+    double sum = 0;
+    int count = 0;
+    for (const Row& r : rows)
+        if (std::find(kArticulated.begin(), kArticulated.end(), r.category) != kArticulated.end())
+            sum += r.agreement, ++count;
+    if (count > 0) {
+        std::printf("mean agreement over the %d articulated categories: %.3f\n", count, sum / count);
+        tsv << "# mean agreement over " << count << " articulated categories\t" << sum / count << "\n";
+    }
+    if (!a.out.empty()) write_text_file_atomic(a.out, tsv.str());
+}
+
+}  // namespace
+
+void add_match_command(CLI::App& app) {
+    auto args = std::make_shared<MatchArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "match", "Skeleton correspondence of two meshes (or, with --psb, its benchmark)");
+    cmd->add_option("SOURCE_MESH", args->source, "Source mesh (OFF, OBJ or PLY)");
+    cmd->add_option("TARGET_MESH", args->target, "Target mesh");
+    cmd->add_option("--out", args->out,
+                    "Correspondence JSON (pair mode; required) or the benchmark table as TSV "
+                    "(--psb mode)");
+    cmd->add_option("--picture", args->picture,
+                    "Also draw both skeletons side by side, matched nodes in one colour (PNG; "
+                    "python3 + matplotlib)");
+    cmd->add_option("--preset", args->preset,
+                    "Preset name or JSON file (analysis, skeleton, correspond keys)");
+    cmd->add_option("--set", args->sets,
+                    "Override one option, e.g. --set correspond.t_n=0.03 (repeatable)");
+    cmd->add_option("--psb", args->psb,
+                    "Benchmark mode: the unpacked benchmark folder (off/, labels/)");
+    cmd->add_option("--categories", args->categories, "Benchmark mode: only these categories");
+    cmd->add_option("--limit", args->limit, "Benchmark mode: at most this many targets per category");
+    cmd->callback([args] {
+        if (!args->psb.empty()) {
+            run_psb(*args);
+            return;
+        }
+        if (args->source.empty() || args->target.empty() || args->out.empty())
+            throw InputError("match: give SOURCE_MESH TARGET_MESH --out FILE.json, or --psb DIR");
+        run_pair(*args);
+    });
+}
+
+}  // namespace segtransfer::cli

@@ -1,0 +1,160 @@
+// `segtransfer skeleton MESH --out FILE.json [--obj FILE.obj] [--picture FILE.png]`: the MSP
+// curve skeleton of one mesh as JSON (and OBJ polylines, and a picture drawn by
+// tools/render_skeleton.py when Python and matplotlib are there). Also the stage options and
+// picture helpers `segtransfer match` shares (declared again in cmd_match.cpp).
+
+#include "commands.h"
+#include "common.h"
+
+#include "segtransfer/core/errors.h"
+#include "segtransfer/core/options.h"
+#include "segtransfer/correspond/correspond.h"
+#include "segtransfer/mesh/io.h"
+#include "segtransfer/skeleton/skeleton.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace segtransfer::cli {
+
+//! Options of the stages up to the correspondence, from a preset and --set overrides.
+struct SkeletonStageOptions {
+    IntakeOptions intake;
+    AnalysisOptions analysis;
+    SkeletonOptions skeleton;
+    CorrespondOptions correspond;
+};
+
+SkeletonStageOptions resolve_stage_options(const std::string& preset,
+                                           const std::vector<std::string>& sets) {
+    nlohmann::json j = preset.empty() ? nlohmann::json::object() : load_preset(preset);
+    for (const auto& s : sets) {
+        const auto eq = s.find('=');
+        const auto dot = s.find('.');
+        if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+            throw InputError("--set '" + s + "': expected STAGE.KEY=VALUE (e.g. correspond.t_n=0.03)");
+        nlohmann::json value;
+        try {
+            value = nlohmann::json::parse(s.substr(eq + 1));
+        } catch (const nlohmann::json::parse_error&) {
+            value = s.substr(eq + 1);
+        }
+        j[s.substr(0, dot)][s.substr(dot + 1, eq - dot - 1)] = value;
+    }
+    SkeletonStageOptions o;
+    // Only the stages this verb runs; a preset's other stages (align, ...) are not ours to check.
+    if (j.contains("intake")) apply_options(o.intake, j["intake"], "intake");
+    if (j.contains("analysis")) apply_options(o.analysis, j["analysis"], "analysis");
+    if (j.contains("skeleton")) apply_options(o.skeleton, j["skeleton"], "skeleton");
+    if (j.contains("correspond")) apply_options(o.correspond, j["correspond"], "correspond");
+    return o;
+}
+
+//! Runs tools/render_skeleton.py on a JSON file written by `skeleton` or `match`; prints why
+//! when it cannot (no python3, no matplotlib) and returns false.
+bool render_picture(const std::string& json_path, const std::string& png_path) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> candidates;
+    if (const char* env = std::getenv("SEGTRANSFER_TOOLS")) candidates.emplace_back(env);
+    candidates.emplace_back(fs::current_path() / "tools");
+    // The source tree above the build folder the program runs from (build/<dir>/bin/segtransfer).
+    std::error_code ec;
+    fs::path up = fs::read_symlink("/proc/self/exe", ec).parent_path();
+    for (int i = 0; i < 5 && !ec && !up.empty(); ++i, up = up.parent_path())
+        candidates.emplace_back(up / "tools");
+    fs::path script;
+    for (const auto& c : candidates)
+        if (fs::exists(c / "render_skeleton.py")) {
+            script = c / "render_skeleton.py";
+            break;
+        }
+    if (script.empty()) {
+        std::cerr << "segtransfer: no picture: tools/render_skeleton.py not found (set "
+                     "SEGTRANSFER_TOOLS to the tools folder)\n";
+        return false;
+    }
+    auto quote = [](const std::string& s) {
+        std::string q = "'";
+        for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+        return q + "'";
+    };
+    const std::string cmd = "python3 " + quote(script.string()) + " " + quote(json_path) + " " +
+                            quote(png_path);
+    const int rc = std::system(cmd.c_str());
+    if (rc != 0) {
+        std::cerr << "segtransfer: no picture: " << script.string()
+                  << " failed (python3 with matplotlib is needed; exit " << rc << ")\n";
+        return false;
+    }
+    return true;
+}
+
+//! Mesh -> analysis -> skeleton, errors naming the file.
+struct Skeletonised {
+    Mesh mesh;
+    SurfaceFunctions functions;
+    Skeleton skeleton;
+};
+
+Skeletonised skeletonise(const std::string& path, const SkeletonStageOptions& o,
+                         const Progress& progress, Report& report) {
+    Skeletonised s;
+    s.mesh = load_mesh(path, o.intake, report);
+    s.functions = analyse_surface(s.mesh, o.analysis, progress, report);
+    s.skeleton = extract_skeleton(s.mesh, s.functions, o.skeleton, progress, report);
+    return s;
+}
+
+namespace {
+
+struct SkeletonArgs {
+    std::string mesh;
+    std::string out;
+    std::string obj;
+    std::string picture;
+    std::string preset;
+    std::vector<std::string> sets;
+};
+
+void run_skeleton(const SkeletonArgs& a) {
+    const SkeletonStageOptions o = resolve_stage_options(a.preset, a.sets);
+    Report report;
+    const Progress progress(terminal_progress("skeleton"), nullptr);
+    const Skeletonised s = skeletonise(a.mesh, o, progress, report);
+    nlohmann::json j = skeleton_to_json(s.skeleton);
+    j["report"] = report.to_json();
+    write_text_file_atomic(a.out, j.dump(1) + "\n");
+    if (!a.obj.empty()) write_skeleton_obj(a.obj, s.skeleton);
+    if (!a.picture.empty()) render_picture(a.out, a.picture);
+    int junctions = 0, terminals = 0;
+    for (int n = 0; n < s.skeleton.node_count(); ++n)
+        junctions += s.skeleton.is_junction(n), terminals += s.skeleton.is_terminal(n);
+    std::printf("%s: %d nodes, %zu links, %d junctions, %d terminals, %d loops -> %s\n",
+                a.mesh.c_str(), s.skeleton.node_count(), s.skeleton.links.size(), junctions,
+                terminals, s.skeleton.loop_count(), a.out.c_str());
+}
+
+}  // namespace
+
+void add_skeleton_command(CLI::App& app) {
+    auto args = std::make_shared<SkeletonArgs>();
+    CLI::App* cmd = app.add_subcommand("skeleton", "Extract the MSP curve skeleton of a mesh");
+    cmd->add_option("MESH", args->mesh, "Mesh (OFF, OBJ or PLY)")->required();
+    cmd->add_option("--out", args->out,
+                    "Skeleton JSON: nodes (position, radius, owned vertices), links, report")
+        ->required();
+    cmd->add_option("--obj", args->obj, "Also write the skeleton as OBJ polylines");
+    cmd->add_option("--picture", args->picture,
+                    "Also draw it to a PNG (python3 + matplotlib, tools/render_skeleton.py)");
+    cmd->add_option("--preset", args->preset, "Preset name or JSON file (analysis, skeleton keys)");
+    cmd->add_option("--set", args->sets,
+                    "Override one option, e.g. --set skeleton.node_spacing=0.02 (repeatable)");
+    cmd->callback([args] { run_skeleton(*args); });
+}
+
+}  // namespace segtransfer::cli
