@@ -17,6 +17,7 @@ void bind_errors(pybind11::module_& m);
 void bind_mesh(pybind11::module_& m);
 void bind_transfer(pybind11::module_& m);
 void bind_eval(pybind11::module_& m);
+void bind_correspond(pybind11::module_& m);
 
 //! A Python dict/list/number/str/None -> JSON and back (through the json module's text).
 nlohmann::json to_json(const pybind11::handle& obj);

@@ -12,4 +12,5 @@ PYBIND11_MODULE(_native, m) {
     segtransfer::python::bind_mesh(m);
     segtransfer::python::bind_transfer(m);
     segtransfer::python::bind_eval(m);
+    segtransfer::python::bind_correspond(m);
 }
