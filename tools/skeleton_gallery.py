@@ -60,11 +60,11 @@ def render(doc, out_path):
     # Adjacency double counts nothing: each edge is in exactly one link.
     centre = (v.max(0) + v.min(0)) / 2
     span = (v.max(0) - v.min(0)).max() / 2
-    fig = plt.figure(figsize=(6.4, 3.4), dpi=100)
+    fig = plt.figure(figsize=(8, 4), dpi=90)
     views = [(10, -90), (15, -20)]
     for i, (elev, azim) in enumerate(views):
         ax = fig.add_subplot(1, 2, i + 1, projection="3d")
-        tri = Poly3DCollection(v[faces], alpha=0.06, facecolor=(0.55, 0.6, 0.7), edgecolor="none")
+        tri = Poly3DCollection(v[faces], alpha=0.10, facecolor=(0.55, 0.6, 0.7), edgecolor="none")
         ax.add_collection3d(tri)
         for link in sk["links"]:
             ids = link["nodes"]

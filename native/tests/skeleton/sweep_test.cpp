@@ -8,6 +8,7 @@
 
 #include "fixtures/shapes.h"
 #include "segtransfer/analysis/surface_functions.h"
+#include "segtransfer/core/options.h"
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/mesh/io.h"
 #include "segtransfer/skeleton/skeleton.h"
@@ -76,6 +77,20 @@ Instances label_instances(const Mesh& m, const MeshTopology& topo, const std::ve
     return out;
 }
 
+SkeletonOptions skeleton_options() {
+    SkeletonOptions o;
+    const std::string text = env_or("SEGTRANSFER_SKELETON_OPTIONS", "");
+    if (!text.empty()) apply_options(o, nlohmann::json::parse(text), "skeleton");
+    return o;
+}
+
+AnalysisOptions analysis_options() {
+    AnalysisOptions o;
+    const std::string text = env_or("SEGTRANSFER_ANALYSIS_OPTIONS", "");
+    if (!text.empty()) apply_options(o, nlohmann::json::parse(text), "analysis");
+    return o;
+}
+
 const std::set<std::string>& extremity_names() {
     static const std::set<std::string> names{"head", "hand", "foot", "tail", "ear", "earhorn",
                                              "antenna", "thumb", "finger1", "finger2", "finger3",
@@ -107,6 +122,7 @@ TEST(Sweep, DISABLED_Psb) {
     for (const auto& category : categories) {
         if (!only.empty() && only.find(category) == std::string::npos) continue;
         const std::string dir = psb + "/labels/" + category;
+        const std::string only_ids = env_or("SEGTRANSFER_IDS", "");
         if (!fs::exists(dir)) continue;
         std::vector<std::string> ids;
         for (const auto& e : fs::directory_iterator(dir)) {
@@ -115,14 +131,15 @@ TEST(Sweep, DISABLED_Psb) {
         }
         std::sort(ids.begin(), ids.end(), [](const std::string& a, const std::string& b) { return std::stoi(a) < std::stoi(b); });
         for (const auto& id : ids) {
+            if (!only_ids.empty() && (" " + only_ids + " ").find(" " + id + " ") == std::string::npos) continue;
             const std::string off = psb + "/off/" + id + ".off";
             Report report;
             const PolygonSoup soup = read_mesh_file(off);
             const Mesh m = intake_polygons(soup, IntakeOptions{}, report);
             const Labels labels = read_labels_file(dir + "/" + id + "_labels.txt", m.polygon_count);
             const auto t0 = std::chrono::steady_clock::now();
-            const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
-            const Skeleton s = extract_skeleton(m, f, SkeletonOptions{}, Progress(), report);
+            const SurfaceFunctions f = analyse_surface(m, analysis_options(), Progress(), report);
+            const Skeleton s = extract_skeleton(m, f, skeleton_options(), Progress(), report);
             const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
             std::vector<int> tl = triangle_labels_from_polygons(m, labels.ids);
             const Instances inst = label_instances(m, f.topology, tl);
@@ -206,8 +223,8 @@ TEST(Sweep, DISABLED_Shapes) {
                     const Mesh m = fixtures::to_mesh(shape);
                     Report report;
                     const auto t0 = std::chrono::steady_clock::now();
-                    const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
-                    const Skeleton s = extract_skeleton(m, f, SkeletonOptions{}, Progress(), report);
+                    const SurfaceFunctions f = analyse_surface(m, analysis_options(), Progress(), report);
+                    const Skeleton s = extract_skeleton(m, f, skeleton_options(), Progress(), report);
                     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                     const auto c = test::check_against_shape(s, f, m, shape, faces <= 20000);
                     const auto sum = test::summarise(s);
@@ -245,9 +262,9 @@ TEST(Sweep, DISABLED_Timing) {
         const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
         Report report;
         const std::clock_t c0 = std::clock();
-        const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
+        const SurfaceFunctions f = analyse_surface(m, analysis_options(), Progress(), report);
         const std::clock_t c1 = std::clock();
-        const Skeleton s = extract_skeleton(m, f, SkeletonOptions{}, Progress(), report);
+        const Skeleton s = extract_skeleton(m, f, skeleton_options(), Progress(), report);
         const std::clock_t c2 = std::clock();
         std::printf("   cpu seconds: analysis %.3f skeleton %.3f\n", double(c1 - c0) / CLOCKS_PER_SEC,
                     double(c2 - c1) / CLOCKS_PER_SEC);

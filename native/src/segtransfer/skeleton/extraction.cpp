@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <queue>
 #include <string>
 
 namespace segtransfer {
@@ -18,6 +19,7 @@ struct Work {
     std::vector<char> alive;
     const std::vector<Vec3>* shrunk = nullptr;
     const SurfaceFunctions* f = nullptr;
+    const Mesh* mesh = nullptr;
 
     int size() const { return static_cast<int>(g.position.size()); }
     int degree(int a) const { return static_cast<int>(g.adjacent[a].size()); }
@@ -233,9 +235,11 @@ int cut_contraction_loops(Work& w, const Mesh& mesh, const MeshTopology& topo,
     return cut;
 }
 
-// Removes terminal branches that do not reach out of their junction's MSP radius by at least
-// prune_protrusion x their own radius (surface detail, contraction forks). Returns branches
-// removed; `unfinished` is set when the round limit stopped it.
+// Removes terminal branches whose surface does not reach out of their junction's ball (its
+// MSP radius) by at least prune_protrusion x the branch's own radius: bumps, contraction forks
+// at blunt ends. The reach is measured on the mesh vertices the branch owns (the farthest from
+// the junction), so a round extremity (a head) is kept even when its skeleton is short. Returns
+// branches removed; `unfinished` is set when the round limit stopped it.
 int prune_branches(Work& w, double protrusion, int rounds, bool& unfinished) {
     int removed = 0;
     unfinished = false;
@@ -251,12 +255,16 @@ int prune_branches(Work& w, double protrusion, int rounds, bool& unfinished) {
             if (w.degree(a) == 1 && w.degree(b) >= 3) junction = b;
             else if (w.degree(b) == 1 && w.degree(a) >= 3) junction = a;
             else continue;
-            double r = 0.0;
+            const Vec3& centre = w.g.position[junction];
+            double r = 0.0, far = 0.0;
             size_t count = 0;
-            for (int x : ch)
-                if (x != junction) r += w.radius(x), ++count;
+            for (int x : ch) {
+                if (x == junction) continue;
+                r += w.radius(x), ++count;
+                for (int v : w.g.owned[x]) far = std::max(far, (w.mesh->positions[v] - centre).norm());
+            }
             r /= std::max<size_t>(1, count);
-            const double reach = chain_length(w, ch) - w.radius(junction);
+            const double reach = far - w.radius(junction);
             const double score = reach / std::max(r, 1e-300);
             if (score < protrusion && score < best[junction].first) best[junction] = {score, c};
         }
@@ -275,51 +283,174 @@ int prune_branches(Work& w, double protrusion, int rounds, bool& unfinished) {
     return removed;
 }
 
-// Merges the inner nodes of every chain into groups spanning about `spacing` of arc length.
+// Prominent extremities of the surface: vertices whose AGD is the largest within geodesic
+// distance `radius` (edge paths). Strict ring maxima are the candidates.
+std::vector<int> agd_extremities(const Mesh& mesh, const SurfaceFunctions& f, double radius) {
+    const MeshTopology& topo = f.topology;
+    const int nv = mesh.vertex_count();
+    std::vector<int> out;
+    std::vector<double> dist(nv, std::numeric_limits<double>::infinity());
+    std::vector<int> touched;
+    for (int v = 0; v < nv; ++v) {
+        bool ring_max = topo.vertex_degree(v) > 0;
+        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1] && ring_max; ++k)
+            ring_max = f.agd_raw[topo.vertex_neighbors[k]] < f.agd_raw[v];
+        if (!ring_max) continue;
+        // Bounded Dijkstra: any vertex within `radius` with a larger AGD rejects v.
+        using Item = std::pair<double, int>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+        dist[v] = 0.0;
+        touched.assign(1, v);
+        heap.push({0.0, v});
+        bool is_max = true;
+        while (!heap.empty() && is_max) {
+            const auto [d, a] = heap.top();
+            heap.pop();
+            if (d > dist[a]) continue;
+            if (f.agd_raw[a] > f.agd_raw[v]) is_max = false;
+            for (int k = topo.vertex_neighbor_start[a]; k < topo.vertex_neighbor_start[a + 1]; ++k) {
+                const int b = topo.vertex_neighbors[k];
+                const double nd = d + (mesh.positions[a] - mesh.positions[b]).norm();
+                if (nd < dist[b] && nd <= radius) {
+                    if (!std::isfinite(dist[b])) touched.push_back(b);
+                    dist[b] = nd;
+                    heap.push({nd, b});
+                }
+            }
+        }
+        for (int t : touched) dist[t] = std::numeric_limits<double>::infinity();
+        if (is_max) out.push_back(v);
+    }
+    return out;
+}
+
+// Gives every prominent extremity a terminal: where the node owning the extremity vertex is not
+// a terminal and the vertex lies farther than `reach` x the node's radius from it, a terminal
+// node is added inside the surface at the extremity (one local radius deep) and takes the
+// node's vertices that are nearer to it. Returns the number of terminals added.
+int complete_extremities(Work& w, const Mesh& mesh, const SurfaceFunctions& f, double reach) {
+    double area = 0.0;
+    for (double a : f.vertex_areas) area += a;
+    const std::vector<int> tips = agd_extremities(mesh, f, 0.15 * std::sqrt(area));
+    std::vector<int> owner(mesh.vertex_count(), -1);
+    for (int a = 0; a < w.size(); ++a)
+        if (w.alive[a])
+            for (int v : w.g.owned[a]) owner[v] = a;
+    int added = 0;
+    for (int e : tips) {
+        const int n = owner[e];
+        if (n < 0 || w.degree(n) == 1) continue;
+        const Vec3& pe = mesh.positions[e];
+        const Vec3 d = pe - w.g.position[n];
+        const double len = d.norm();
+        const double rn = w.radius(n);
+        if (!(len > reach * rn) || !(len > 0.0)) continue;
+        const double depth = std::min(f.local_radius(e), 0.5 * len);
+        const Vec3 tip = pe - depth * d / len;
+        w.g.position.push_back(tip);
+        w.g.owned.emplace_back();
+        w.g.adjacent.emplace_back();
+        w.alive.push_back(1);
+        const int t = w.size() - 1;
+        std::vector<int> keep;
+        for (int v : w.g.owned[n]) {
+            const Vec3& pv = mesh.positions[v];
+            if ((pv - tip).squaredNorm() < (pv - w.g.position[n]).squaredNorm()) {
+                w.g.owned[t].push_back(v);
+                owner[v] = t;
+            } else {
+                keep.push_back(v);
+            }
+        }
+        w.g.owned[n] = std::move(keep);
+        if (w.g.owned[t].empty() || w.g.owned[n].empty()) {  // nothing to stand for: undo
+            for (int v : w.g.owned[t]) w.g.owned[n].push_back(v), owner[v] = n;
+            w.g.owned[t].clear();
+            w.alive[t] = 0;
+            continue;
+        }
+        w.link(n, t);
+        ++added;
+    }
+    return added;
+}
+
+// Rebuilds every chain with nodes about `spacing` apart along its polyline (the ends stay) and
+// gives each mesh vertex of the chain's inner nodes to the new node nearest to its shrunk point;
+// the vertices of an end node may move to the nearest of the first nodes of its chains. This
+// makes the node density independent of how the contraction happened to end.
 void resample_chains(Work& w, double spacing) {
     const auto chains = build_chains(w);
+    const std::vector<Vec3>& q = *w.shrunk;
+    std::vector<std::vector<int>> rebuilt;
     for (const auto& ch : chains) {
-        if (ch.size() < 3) continue;
+        if (ch.size() < 2) continue;
+        std::vector<Vec3> poly;
+        std::vector<double> arc{0.0};
+        for (int x : ch) poly.push_back(w.g.position[x]);
+        for (size_t i = 1; i < poly.size(); ++i) arc.push_back(arc.back() + (poly[i] - poly[i - 1]).norm());
+        const double total = arc.back();
         const bool loop = ch.front() == ch.back();
-        const size_t inner_end = ch.size() - 1;  // ch[1 .. inner_end) are the inner nodes
-        // Groups of consecutive inner nodes spanning at most `step` of arc length; a loop keeps
-        // at least three groups so that it stays a loop.
-        auto group = [&](double step) {
-            std::vector<std::pair<size_t, size_t>> groups;
-            size_t i = 1;
-            while (i < inner_end) {
-                double arc = 0.0;
-                size_t k = i + 1;
-                while (k < inner_end) {
-                    arc += (w.g.position[ch[k]] - w.g.position[ch[k - 1]]).norm();
-                    if (arc > step) break;
-                    ++k;
-                }
-                groups.push_back({i, k});
-                i = k;
-            }
-            return groups;
-        };
-        auto groups = group(spacing);
-        if (loop && groups.size() < 3) {
-            if (inner_end - 1 < 3) continue;
-            groups = group(chain_length(w, ch) / 4.0);
-            if (groups.size() < 3) continue;
-        }
-        std::vector<int> kept{ch.front()};
-        for (const auto& [i, k] : groups) {
-            for (size_t m = i + 1; m < k; ++m) w.merge_into(ch[m], ch[i]);
-            kept.push_back(ch[i]);
-        }
-        kept.push_back(ch.back());
-        // The merges re-pointed edges onto the group heads; make the chain a clean path.
-        for (size_t m = 1; m + 1 < kept.size(); ++m) {
-            const int x = kept[m];
+        int pieces = std::max(1, static_cast<int>(std::lround(total / spacing)));
+        if (loop) pieces = std::max(pieces, 3);
+        std::vector<int> pool;
+        for (size_t i = 1; i + 1 < ch.size(); ++i) {
+            const int x = ch[i];
+            pool.insert(pool.end(), w.g.owned[x].begin(), w.g.owned[x].end());
+            w.g.owned[x].clear();
             const std::vector<int> nx = w.g.adjacent[x];
             for (int y : nx) w.unlink(x, y);
+            w.alive[x] = 0;
         }
-        for (size_t m = 1; m < kept.size(); ++m) w.link(kept[m - 1], kept[m]);
-        for (size_t m = 1; m + 1 < kept.size(); ++m) w.recentre(kept[m]);
+        if (ch.size() == 2) w.unlink(ch.front(), ch.back());
+        std::vector<int> nodes{ch.front()};
+        size_t seg = 0;
+        for (int k = 1; k < pieces; ++k) {
+            const double t = total * k / pieces;
+            while (seg + 2 < arc.size() && arc[seg + 1] < t) ++seg;
+            const double len = arc[seg + 1] - arc[seg];
+            const double u = len > 0.0 ? (t - arc[seg]) / len : 0.0;
+            w.g.position.push_back(poly[seg] + u * (poly[seg + 1] - poly[seg]));
+            w.g.owned.emplace_back();
+            w.g.adjacent.emplace_back();
+            w.alive.push_back(1);
+            nodes.push_back(w.size() - 1);
+        }
+        nodes.push_back(ch.back());
+        for (size_t i = 1; i < nodes.size(); ++i) w.link(nodes[i - 1], nodes[i]);
+        // Nearest node of the new chain for every pooled vertex.
+        for (int v : pool) {
+            int best = nodes.front();
+            double best_d = std::numeric_limits<double>::infinity();
+            for (int x : nodes) {
+                const double d = (w.g.position[x] - q[v]).squaredNorm();
+                if (d < best_d) best_d = d, best = x;
+            }
+            w.g.owned[best].push_back(v);
+        }
+        rebuilt.push_back(std::move(nodes));
+    }
+    // End nodes may hand vertices to the first few nodes of their chains.
+    std::vector<std::vector<int>> near(w.size());
+    for (const auto& nodes : rebuilt) {
+        const size_t reach = std::min<size_t>(3, nodes.size() - 1);
+        for (size_t i = 1; i <= reach; ++i) near[nodes.front()].push_back(nodes[i]);
+        for (size_t i = 1; i <= reach; ++i) near[nodes.back()].push_back(nodes[nodes.size() - 1 - i]);
+    }
+    for (int e = 0; e < static_cast<int>(near.size()); ++e) {
+        if (near[e].empty() || !w.alive[e]) continue;
+        std::vector<int> keep;
+        for (int v : w.g.owned[e]) {
+            int best = e;
+            double best_d = (w.g.position[e] - q[v]).squaredNorm();
+            for (int x : near[e]) {
+                const double d = (w.g.position[x] - q[v]).squaredNorm();
+                if (d < best_d) best_d = d, best = x;
+            }
+            if (best == e) keep.push_back(v);
+            else w.g.owned[best].push_back(v);
+        }
+        w.g.owned[e] = std::move(keep);
     }
 }
 
@@ -339,13 +470,32 @@ void smooth_chains(Work& w, int iterations) {
 
 Skeleton finish(const Work& w, int vertex_count) {
     Skeleton s;
+    // Radius: from the owned vertices; a node without any takes its neighbours' mean.
+    std::vector<double> radius(w.size(), -1.0);
+    for (int a = 0; a < w.size(); ++a)
+        if (w.alive[a] && !w.g.owned[a].empty()) radius[a] = w.radius(a);
+    for (int pass = 0; pass < w.size(); ++pass) {
+        bool missing = false;
+        std::vector<double> next = radius;
+        for (int a = 0; a < w.size(); ++a) {
+            if (!w.alive[a] || radius[a] >= 0.0) continue;
+            double sum = 0.0;
+            int count = 0;
+            for (int b : w.g.adjacent[a])
+                if (radius[b] >= 0.0) sum += radius[b], ++count;
+            if (count > 0) next[a] = sum / count;
+            else missing = true;
+        }
+        radius.swap(next);
+        if (!missing) break;
+    }
     std::vector<int> index(w.size(), -1);
     for (int a = 0; a < w.size(); ++a)
         if (w.alive[a]) {
             index[a] = s.node_count();
             SkeletonNode node;
             node.position = w.g.position[a];
-            node.radius = w.radius(a);
+            node.radius = std::max(0.0, radius[a]);
             node.vertices = w.g.owned[a];
             std::sort(node.vertices.begin(), node.vertices.end());
             s.nodes.push_back(std::move(node));
@@ -404,6 +554,7 @@ Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const Ske
         w.alive.assign(w.size(), 1);
         w.shrunk = &shrunk;
         w.f = &f;
+        w.mesh = &mesh;
         for (int a = 0; a < w.size(); ++a) w.recentre(a);
         const int cut = cut_contraction_loops(w, mesh, f.topology, options.loop_min_perimeter);
         report.set_counter("skeleton.loops_cut", cut);
@@ -416,6 +567,10 @@ Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const Ske
                         "pruning stopped after " + std::to_string(options.prune_rounds) +
                             " rounds with short branches left",
                         "skeleton");
+        if (options.extremity_reach > 0.0) {
+            const int added = complete_extremities(w, mesh, f, options.extremity_reach);
+            report.set_counter("skeleton.extremity_terminals_added", added);
+        }
         resample_chains(w, options.node_spacing * f.topology.bbox_diagonal);
         smooth_chains(w, options.link_smoothing_iterations);
         s = finish(w, nv);
