@@ -438,7 +438,8 @@ void resample_chains(Work& w, double spacing) {
         for (size_t i = 1; i <= reach; ++i) near[nodes.back()].push_back(nodes[nodes.size() - 1 - i]);
     }
     for (int e = 0; e < static_cast<int>(near.size()); ++e) {
-        if (near[e].empty() || !w.alive[e]) continue;
+        // Terminals keep theirs: the tip vertices are what a terminal stands for.
+        if (near[e].empty() || !w.alive[e] || w.degree(e) == 1) continue;
         std::vector<int> keep;
         for (int v : w.g.owned[e]) {
             int best = e;
@@ -449,6 +450,18 @@ void resample_chains(Work& w, double spacing) {
             }
             if (best == e) keep.push_back(v);
             else w.g.owned[best].push_back(v);
+        }
+        if (keep.empty() && !w.g.owned[e].empty()) {  // a junction keeps at least one vertex
+            const int v = w.g.owned[e].front();
+            for (int x : near[e]) {
+                auto& o = w.g.owned[x];
+                auto it = std::find(o.begin(), o.end(), v);
+                if (it != o.end()) {
+                    o.erase(it);
+                    break;
+                }
+            }
+            keep.push_back(v);
         }
         w.g.owned[e] = std::move(keep);
     }
