@@ -60,7 +60,7 @@ def render(doc, out_path):
     # Adjacency double counts nothing: each edge is in exactly one link.
     centre = (v.max(0) + v.min(0)) / 2
     span = (v.max(0) - v.min(0)).max() / 2
-    fig = plt.figure(figsize=(8, 4), dpi=90)
+    fig = plt.figure(figsize=(6, 3), dpi=80)
     views = [(10, -90), (15, -20)]
     for i, (elev, azim) in enumerate(views):
         ax = fig.add_subplot(1, 2, i + 1, projection="3d")
