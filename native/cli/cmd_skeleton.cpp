@@ -83,9 +83,14 @@ bool render_picture(const std::string& json_path, const std::string& png_path) {
         for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
         return q + "'";
     };
-    const std::string cmd = "python3 " + quote(script.string()) + " " + quote(json_path) + " " +
-                            quote(png_path);
-    const int rc = std::system(cmd.c_str());
+    // The first python3 on PATH may lack matplotlib (a venv); the system one often has it.
+    int rc = -1;
+    for (const char* python : {"python3", "/usr/bin/python3"}) {
+        const std::string cmd = std::string(python) + " " + quote(script.string()) + " " +
+                                quote(json_path) + " " + quote(png_path) + " 2>/dev/null";
+        rc = std::system(cmd.c_str());
+        if (rc == 0) break;
+    }
     if (rc != 0) {
         std::cerr << "segtransfer: no picture: " << script.string()
                   << " failed (python3 with matplotlib is needed; exit " << rc << ")\n";

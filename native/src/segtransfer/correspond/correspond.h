@@ -34,6 +34,8 @@ struct CorrespondOptions {
     int max_tree_nodes = 400;         //!< tree nodes explored before the search stops branching (the result says stopped_early)
     double max_seconds = 1.0;         //!< wall time before the search stops branching (stopped_early)
     int max_link_assignments = 40320; //!< most link correspondences enumerated at one node pair (8!)
+    int max_exhaustive_assignments = 720;  //!< above this many possible link correspondences at a node pair (6!), rotations are seeded from the two largest links and the rest assigned greedily by angle (ours)
+    bool agd_along_links = true;      //!< along matched limbs (AGD rising on both sides), pair nodes of equal AGD rather than of equal length fraction (ours)
     double cost_floor = 1e-6;         //!< normalised costs below this count as this in the leaf product (eq. 4.7)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k, t_d, t_r, epsilon,
@@ -41,7 +43,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k,
                                                 planar_tolerance, orientation_prior,
                                                 volume_weight, max_start_pairs,
                                                 branch_tolerance, max_branches, max_tree_nodes,
-                                                max_seconds, max_link_assignments, cost_floor)
+                                                max_seconds, max_link_assignments,
+                                                max_exhaustive_assignments, agd_along_links,
+                                                cost_floor)
 
 //! A matched pair of key nodes (junctions, terminals, loop ends). Either side may be a cluster
 //! of close junctions taken as one virtual node (4.3.3): its members correspond many-to-many and

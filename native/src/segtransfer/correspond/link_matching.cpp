@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <set>
 
 namespace segtransfer::correspond_detail {
 
@@ -189,6 +190,46 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
             used[j] = 0;
         }
     };
+    // Many links (an octopus' centre): rather than all n! correspondences, seed rotations from
+    // two of the largest links' partners, assign the rest greedily by angle, refit (ours).
+    double permutations = 1.0;
+    for (int i = 0; i < nx; ++i) permutations *= ny - i;
+    if (permutations > options.max_exhaustive_assignments) {
+        std::vector<int> by_size(nx);
+        for (int i = 0; i < nx; ++i) by_size[i] = i;
+        std::sort(by_size.begin(), by_size.end(),
+                  [&](int a, int b) { return x.sizes[a] > x.sizes[b]; });
+        const int i0 = by_size[0], i1 = nx > 1 ? by_size[1] : -1;
+        std::set<std::vector<int>> seen;
+        for (int j = 0; j < ny; ++j)
+            for (int k = 0; k < ny; ++k) {
+                if (i1 < 0 ? k > 0 : k == j) continue;
+                std::vector<Eigen::Vector3d> pp, qq;  // x vectors, y vectors
+                if (s.has_in && t.has_in) {
+                    pp.push_back(source_small ? s.in_vector : t.in_vector);
+                    qq.push_back(source_small ? t.in_vector : s.in_vector);
+                }
+                pp.push_back(x.vectors[i0]), qq.push_back(y.vectors[j]);
+                if (i1 >= 0) pp.push_back(x.vectors[i1]), qq.push_back(y.vectors[k]);
+                Eigen::Matrix3d r;  // maps y vectors onto x vectors
+                fit_rotation(pp, qq, Eigen::Matrix3d::Zero(), 2.0, r);
+                std::vector<std::pair<double, std::pair<int, int>>> pairs;
+                for (int a = 0; a < nx; ++a)
+                    for (int b = 0; b < ny; ++b)
+                        pairs.push_back({angle_cost(x.vectors[a], r * y.vectors[b]), {a, b}});
+                std::sort(pairs.begin(), pairs.end());
+                std::vector<int> map(nx, -1);
+                std::vector<char> taken(ny, 0);
+                for (const auto& [ang, ab] : pairs)
+                    if (map[ab.first] < 0 && !taken[ab.second]) map[ab.first] = ab.second, taken[ab.second] = 1;
+                if (seen.insert(map).second) evaluate(map, false);
+            }
+        if (out.empty())
+            for (const auto& map : seen) evaluate(map, true);
+        std::sort(out.begin(), out.end(),
+                  [](const Assignment& a, const Assignment& b) { return a.cost < b.cost; });
+        return out;
+    }
     enumerate(0, true, false);
     if (out.empty()) {
         fallback = true;

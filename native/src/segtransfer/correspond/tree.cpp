@@ -334,6 +334,28 @@ std::vector<double> fractions(const Skeleton& s, const std::vector<int>& chain) 
     return at;
 }
 
+// Where both paths run away from the centre (AGD rising along both by a clear margin), place
+// their nodes by AGD instead of by length, so a junction that sits lower on one side does not
+// shift the whole limb (ours). AGD is made monotone along the path first.
+void agd_positions(const SkeletonGraph& gs, const SkeletonGraph& gt, const std::vector<int>& a,
+                   const std::vector<int>& b, std::vector<double>& fa, std::vector<double>& fb) {
+    if (a.size() < 2 || b.size() < 2) return;
+    auto rise = [](const SkeletonGraph& g, const std::vector<int>& c) {
+        return g.node_agd[c.back()] - g.node_agd[c.front()];
+    };
+    const double ra = rise(gs, a), rb = rise(gt, b);
+    if (!(std::abs(ra) > 0.1 && std::abs(rb) > 0.1 && (ra > 0) == (rb > 0))) return;
+    auto place = [](const SkeletonGraph& g, const std::vector<int>& c, std::vector<double>& f, bool up) {
+        double level = up ? -1e300 : 1e300;
+        for (size_t i = 0; i < c.size(); ++i) {
+            level = up ? std::max(level, g.node_agd[c[i]]) : std::min(level, g.node_agd[c[i]]);
+            f[i] = up ? level : -level;
+        }
+    };
+    place(gs, a, fa, ra > 0);
+    place(gt, b, fb, rb > 0);
+}
+
 // For each node of chain a: the node of chain b at the nearest fraction of the path length.
 void map_along(const std::vector<int>& a, const std::vector<double>& fa, const std::vector<int>& b,
                const std::vector<double>& fb, std::vector<int>& match, bool a_is_source,
@@ -371,7 +393,8 @@ Correspondence Search::result(const State& st) const {
         lp.to_pair = m.to_pair;
         lp.cost = m.cost;
         lp.angle = m.angle;
-        const std::vector<double> fs = fractions(s, lp.source_nodes), ft = fractions(t, lp.target_nodes);
+        std::vector<double> fs = fractions(s, lp.source_nodes), ft = fractions(t, lp.target_nodes);
+        if (o_.agd_along_links) agd_positions(gs_, gt_, lp.source_nodes, lp.target_nodes, fs, ft);
         map_along(lp.source_nodes, fs, lp.target_nodes, ft, c.source_node_match, true, c.node_pairs);
         map_along(lp.target_nodes, ft, lp.source_nodes, fs, c.target_node_match, false, c.node_pairs);
         for (int a : lp.source_links)
