@@ -471,6 +471,7 @@ Correspondence Search::run() {
     const std::vector<char> none_s(gs_.node_count(), 0), none_t(gt_.node_count(), 0);
     std::vector<State> start_states;
     for (size_t i = 0; i < count; ++i) {
+        if (i > 0 && !budget_left()) break;  // the first start pair is always explored
         const auto [a, b] = starts[i].second;
         std::vector<int> cs = cluster_around(gs_, a, td_s_, o_.t_r, none_s);
         std::vector<int> ct = cluster_around(gt_, b, td_t_, o_.t_r, none_t);

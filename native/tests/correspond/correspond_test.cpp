@@ -1,0 +1,251 @@
+// The correspondence stage on hand-built figures (fast) and on generated shapes.
+
+#include "correspond/correspond_checks.h"
+#include "correspond/synthetic.h"
+
+#include "segtransfer/correspond/correspond.h"
+#include "segtransfer/correspond/internal.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cstdio>
+
+using namespace segtransfer;
+using namespace segtransfer::correspond_detail;
+
+namespace {
+
+Correspondence match(const test::Figure& a, const test::Figure& b, Report& report,
+                     const CorrespondOptions& o = {}) {
+    return match_skeletons(a.skeleton, a.functions, b.skeleton, b.functions, o, Progress(), report);
+}
+
+// Each limb of creature() is one link, in the order it was built; a correspondence of two
+// creatures should pair link i with link i.
+int links_on_themselves(const Correspondence& c) {
+    int ok = 0;
+    for (size_t l = 0; l < c.source_link_match.size(); ++l)
+        ok += c.source_link_match[l].size() == 1 && c.source_link_match[l][0] == static_cast<int>(l);
+    return ok;
+}
+
+}  // namespace
+
+TEST(NodeCost, TwoTerminalsCostEpsilonTimesTheirAgdDifference) {
+    const test::Figure f = test::creature();
+    const SkeletonGraph g = build_graph(f.skeleton, f.functions);
+    const int head = f.skeleton.links[1].nodes.back(), tail = f.skeleton.links[6].nodes.back();
+    const double c = node_cost(g, {head}, g, {tail}, 0.01);
+    EXPECT_NEAR(c, 0.01 * std::abs(g.node_agd[head] - g.node_agd[tail]), 1e-12);  // eqs. 4.1-4.3
+    EXPECT_DOUBLE_EQ(node_cost(g, {0}, g, {0}, 0.01), 0.0);
+}
+
+TEST(NodeCost, SubSkeletonSizesAddUpAndLoopsShare) {
+    const test::Figure f = test::creature();
+    const SkeletonGraph g = build_graph(f.skeleton, f.functions);
+    const std::vector<double> sizes = subskeleton_sizes(g, {0}, external_links(g, {0}));
+    ASSERT_EQ(sizes.size(), 4u);  // torso, neck, two arms
+    double sum = 0;
+    for (double s : sizes) sum += s;
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+    EXPECT_GT(sizes[0], sizes[1]);  // the torso side holds legs and tail
+    EXPECT_NEAR(struct_cost({0.5, 0.3}, {0.5}, 0.01), 0.01 + 0.09, 1e-12);
+}
+
+TEST(LinkMatching, ReflectionsOfASpreadConfigurationAreRejected) {
+    const std::vector<Vec3> p = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    std::vector<Vec3> q, mirrored;
+    for (const Vec3& v : p) q.push_back(rot.transpose() * v), mirrored.push_back(rot.transpose() * Vec3(v.x(), -v.y(), v.z()));
+    Eigen::Matrix3d r;
+    ASSERT_TRUE(fit_rotation(p, q, Eigen::Matrix3d::Zero(), 0.1, r));
+    EXPECT_LT((r - rot).norm(), 1e-9);
+    EXPECT_FALSE(fit_rotation(p, mirrored, Eigen::Matrix3d::Zero(), 0.1, r));
+    // Coplanar vectors cannot tell a reflection from a rotation: the nearest rotation is used.
+    const std::vector<Vec3> flat = {Vec3::UnitX(), Vec3::UnitY()};
+    const std::vector<Vec3> flat_mirror = {Vec3::UnitX(), -Vec3::UnitY()};
+    ASSERT_TRUE(fit_rotation(flat, flat_mirror, Eigen::Matrix3d::Zero(), 0.1, r));
+    EXPECT_NEAR(r.determinant(), 1.0, 1e-9);
+}
+
+TEST(LinkClustering, AlikeVolumeDescriptorsGroup) {
+    Eigen::VectorXd arm(4), arm2(4), neck(4);
+    arm << 1, 0.9, 0.8, 0.7;
+    arm2 << 1.02, 0.88, 0.8, 0.72;
+    neck << 2, 2.2, 3, 3;
+    const std::vector<int> id = cluster_links({arm, neck, arm2}, 0.25);
+    EXPECT_EQ(id[0], id[2]);
+    EXPECT_NE(id[0], id[1]);
+}
+
+TEST(Correspond, RotatedCopyMatchesEveryLinkToItself) {
+    const test::Figure a = test::creature(1.3, 0.8);
+    const Eigen::Matrix3d rot = Eigen::AngleAxisd(2.0, Vec3(0.3, -0.5, 1).normalized()).toRotationMatrix();
+    const test::Figure b = test::creature(1.3, 0.8, true, rot);
+    Report report;
+    const Correspondence c = match(a, b, report);
+    EXPECT_EQ(links_on_themselves(c), 7) << correspondence_to_json(a.skeleton, b.skeleton, c).dump();
+    EXPECT_TRUE(c.unmatched_source_links.empty());
+    EXPECT_GE(c.tree_nodes_explored, 1);
+    EXPECT_FALSE(c.stopped_early);
+}
+
+TEST(Correspond, LeftAndRightDoNotSwapOnAMirroredLookingTarget) {
+    // The target's left arm is as long as the source's left arm; the tail turns left on both.
+    const test::Figure a = test::creature(1.35, 0.9);
+    const test::Figure b = test::creature(1.35, 0.9, true, Eigen::AngleAxisd(M_PI, Vec3::UnitZ()).toRotationMatrix());
+    Report report;
+    const Correspondence c = match(a, b, report);
+    ASSERT_EQ(c.source_link_match[2].size(), 1u);
+    EXPECT_EQ(c.source_link_match[2][0], 2);  // left arm -> left arm
+    EXPECT_EQ(c.source_link_match[4][0], 4);  // left leg -> left leg
+}
+
+TEST(Correspond, APartMissingOnTheTargetStaysUnmatched) {
+    const test::Figure a = test::creature(1.0, 0.5, true);
+    const test::Figure b = test::creature(1.0, 0.5, false);
+    Report report;
+    const Correspondence c = match(a, b, report);
+    EXPECT_TRUE(c.source_link_match[6].empty());  // the tail
+    EXPECT_NE(std::find(c.unmatched_source_links.begin(), c.unmatched_source_links.end(), 6),
+              c.unmatched_source_links.end());
+    EXPECT_TRUE(c.unmatched_target_links.empty());
+    for (int l = 0; l < 6; ++l) EXPECT_EQ(c.source_link_match[l], std::vector<int>{l}) << l;
+}
+
+TEST(Correspond, ASkeletonWithALoopIsMatched) {
+    // A chair-like frame: a square loop with four legs, on both sides (one slightly bent).
+    auto chair = [](double bend) {
+        std::vector<test::Limb> limbs = {
+            {0, Vec3(1, 0, 0), 0.05}, {1, Vec3(1, 1, 0), 0.05}, {2, Vec3(0, 1, 0), 0.05},
+            {0, Vec3(0, 1, 0), 0.05},  // closes the loop at node 3's end? (a second link to (0,1,0))
+            {0, Vec3(0, 0, -1), 0.04}, {1, Vec3(1 + bend, 0, -1), 0.04},
+            {2, Vec3(1, 1, -1), 0.04}, {3, Vec3(0, 1, -1), 0.04}};
+        return test::make_figure(Vec3::Zero(), 0.08, limbs);
+    };
+    const test::Figure a = chair(0.0), b = chair(0.2);
+    Report report;
+    const Correspondence c = match(a, b, report);
+    EXPECT_FALSE(c.link_pairs.empty());
+    EXPECT_EQ(c.source_node_match.size(), static_cast<size_t>(a.skeleton.node_count()));
+}
+
+TEST(Correspond, EmptySkeletonIsReportedNotFatal) {
+    const test::Figure a = test::creature();
+    test::Figure empty;
+    Report report;
+    const Correspondence c = match(a, empty, report);
+    EXPECT_TRUE(report.has("correspond_empty_skeleton"));
+    EXPECT_EQ(c.unmatched_source_links.size(), a.skeleton.links.size());
+}
+
+TEST(Correspond, BoundsStopTheSearchAndSaySo) {
+    const test::Figure a = test::creature(1.2, 0.3), b = test::creature(1.0, 0.6);
+    CorrespondOptions o;
+    o.max_tree_nodes = 1;
+    Report report;
+    const Correspondence c = match(a, b, report, o);
+    EXPECT_TRUE(c.stopped_early);
+    EXPECT_TRUE(report.has("correspond_stopped_early"));
+    EXPECT_FALSE(c.link_pairs.empty());  // still a complete candidate
+}
+
+TEST(Correspond, NoStartPairBelowTinStillMatches) {
+    const test::Figure a = test::creature(), b = test::creature(1.1);
+    CorrespondOptions o;
+    o.t_in = 0.0;
+    Report report;
+    const Correspondence c = match(a, b, report, o);
+    EXPECT_TRUE(report.has("correspond_no_start_below_t_in"));
+    EXPECT_EQ(links_on_themselves(c), 7);
+}
+
+TEST(Correspond, ClusterMismatchFallsBackToAllCorrespondences) {
+    // Source arms alike (one cluster); target arms of very different thickness (two clusters).
+    const test::Figure a = test::creature();
+    std::vector<test::Limb> limbs = {{0, Vec3(-1.0, 0, 0), 0.3},          {0, Vec3(0.5, 0, 0.4), 0.2},
+                                     {0, Vec3(0.2, 0.9, -0.5), 0.6, 8}, {0, Vec3(0.2, -0.9, -0.5), 0.05},
+                                     {1, Vec3(-1.1, 0.4, -1.0), 0.12},   {1, Vec3(-1.1, -0.4, -1.0), 0.12},
+                                     {1, Vec3(-1.8, 0, 0.3), 0.05}};
+    const test::Figure b = test::make_figure(Vec3::Zero(), 0.3, limbs);
+    Report report;
+    const Correspondence c = match(a, b, report);
+    EXPECT_TRUE(report.has("correspond_cluster_fallback"));
+    EXPECT_FALSE(c.link_pairs.empty());
+}
+
+TEST(Correspond, JsonHasBothSkeletonsPairsAndCosts) {
+    const test::Figure a = test::creature(), b = test::creature(1.1, 0.2);
+    Report report;
+    const Correspondence c = match(a, b, report);
+    const nlohmann::json j = correspondence_to_json(a.skeleton, b.skeleton, c);
+    for (const char* key : {"source", "target", "node_pairs", "key_node_pairs", "link_pairs",
+                            "unmatched", "costs", "tree_nodes_explored", "stopped_early"})
+        EXPECT_TRUE(j.contains(key)) << key;
+    EXPECT_EQ(j["node_pairs"][0].size(), 2u);
+    EXPECT_EQ(j["source"]["nodes"].size(), static_cast<size_t>(a.skeleton.node_count()));
+    const nlohmann::json o = CorrespondOptions{};
+    EXPECT_DOUBLE_EQ(o["t_n"].get<double>(), 0.02);
+    EXPECT_DOUBLE_EQ(o["t_d"].get<double>(), 0.05);
+}
+
+// Generated shapes: pose, proportion and resolution changes against one source; the share of
+// source links matched to the link of the same part, and left/right swaps on the asymmetric
+// shape. Prints the figures (docs/benchmarks.md quotes them).
+TEST(CorrespondShapes, LinksOverPoseProportionAndResolution) {
+    int links = 0, right = 0, swaps = 0;
+    for (int body = 0; body < 2; ++body) {
+        fixtures::ShapeParams base;
+        base.fine_names = true;
+        base.target_faces = 8000;
+        base.body = body ? fixtures::Body::Quadruped : fixtures::Body::Biped;
+        const test::Prepared src = test::prepare(base);
+        for (int v = 0; v < 4; ++v) {
+            fixtures::ShapeParams p = base;
+            p.seed = 21 + v;
+            if (v == 0) p.pose = 0.5;
+            if (v == 1) p.pose = 1.0;
+            if (v == 2) p.proportion = 0.6;
+            if (v == 3) p.target_faces = 12000;
+            const test::Prepared tgt = test::prepare(p);
+            Report report;
+            const Correspondence c = match_skeletons(src.skeleton, src.functions, tgt.skeleton,
+                                                     tgt.functions, CorrespondOptions{}, Progress(), report);
+            const test::LinkScore s = test::score_links(src, tgt, c);
+            links += s.links, right += s.right, swaps += s.swaps;
+            std::printf("%s variant %d: %d/%d links right, %d swaps, %d tree nodes, %.1f ms |%s\n",
+                        fixtures::body_name(base.body), v, s.right, s.links, s.swaps,
+                        c.tree_nodes_explored, 1000 * c.seconds, s.text.c_str());
+        }
+    }
+    std::printf("generated shapes: %d/%d links right (%.1f %%), %d swaps\n", right, links,
+                100.0 * right / std::max(1, links), swaps);
+    // The goal is 95 % (issue 11); measured today far below it (docs/benchmarks.md). This floor
+    // only catches a collapse.
+    EXPECT_GE(right, 0.5 * links);
+}
+
+TEST(CorrespondShapes, NoLeftRightSwapOnPosedAsymmetricBipeds) {
+    fixtures::ShapeParams base;
+    base.fine_names = true;
+    base.target_faces = 4000;
+    base.asymmetric = true;
+    const test::Prepared src = test::prepare(base);
+    int swaps = 0, links = 0, right = 0;
+    for (int v = 0; v < 3; ++v) {
+        fixtures::ShapeParams p = base;
+        p.seed = 31 + v;
+        p.pose = 0.4 + 0.3 * v;
+        const test::Prepared tgt = test::prepare(p);
+        Report report;
+        const Correspondence c = match_skeletons(src.skeleton, src.functions, tgt.skeleton,
+                                                 tgt.functions, CorrespondOptions{}, Progress(), report);
+        const test::LinkScore s = test::score_links(src, tgt, c);
+        swaps += s.swaps, links += s.links, right += s.right;
+        std::printf("asymmetric biped pose %.1f: %d/%d right, %d swaps |%s\n", p.pose, s.right,
+                    s.links, s.swaps, s.text.c_str());
+    }
+    EXPECT_EQ(swaps, 0);
+}
