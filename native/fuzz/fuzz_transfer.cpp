@@ -7,6 +7,8 @@
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/transfer/pipeline.h"
 
+#include <memory>
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using namespace segtransfer;
     FuzzedDataProvider in(data, size);
