@@ -35,7 +35,7 @@ struct CorrespondOptions {
     double max_seconds = 1.0;         //!< wall time before the search stops branching (stopped_early)
     int max_link_assignments = 40320; //!< most link correspondences enumerated at one node pair (8!)
     int max_exhaustive_assignments = 720;  //!< above this many possible link correspondences at a node pair (6!), rotations are seeded from the two largest links and the rest assigned greedily by angle (ours)
-    bool agd_along_links = true;      //!< along matched limbs (AGD rising on both sides), pair nodes of equal AGD rather than of equal length fraction (ours)
+    bool agd_along_links = false;     //!< along matched limbs (AGD rising on both sides), pair nodes of equal AGD rather than of equal length fraction (ours)
     double cost_floor = 1e-6;         //!< normalised costs below this count as this in the leaf product (eq. 4.7)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k, t_d, t_r, epsilon,
