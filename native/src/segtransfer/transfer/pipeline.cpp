@@ -23,13 +23,17 @@ namespace segtransfer {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> transfer_methods() { return {"nearest"}; }
+std::vector<std::string> transfer_methods() { return {"nearest", "skeleton"}; }
 
 nlohmann::json options_to_json(const TransferOptions& options) {
     return {{"method", options.method},
             {"jobs", options.jobs},
             {"intake", options.intake},
-            {"align", options.align}};
+            {"align", options.align},
+            {"analysis", options.analysis},
+            {"skeleton", options.skeleton},
+            {"correspond", options.correspond},
+            {"skeleton_transfer", options.skeleton_transfer}};
 }
 
 TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions& base) {
@@ -54,6 +58,14 @@ TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions
             apply_options(out.intake, value, "intake");
         } else if (key == "align") {
             apply_options(out.align, value, "align");
+        } else if (key == "analysis") {
+            apply_options(out.analysis, value, "analysis");
+        } else if (key == "skeleton") {
+            apply_options(out.skeleton, value, "skeleton");
+        } else if (key == "correspond") {
+            apply_options(out.correspond, value, "correspond");
+        } else if (key == "skeleton_transfer") {
+            apply_options(out.skeleton_transfer, value, "skeleton_transfer");
         } else if (key == "name" || key == "description") {
             // preset metadata, not an option
         } else {
@@ -113,17 +125,28 @@ struct PreparedSource::Impl {
     Labels labels;  // per polygon
     TransferOptions options;
     std::unique_ptr<NearestSource> nearest;
+    AnalysedMesh analysed;                // `skeleton` method only
+    std::vector<int> triangle_labels;
+    std::vector<int> node_labels;         // source skeleton node -> majority part
 };
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
-    : impl_(new Impl{source, labels, options, nullptr}) {
+    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
         throw InputError("the source has no labelled faces");
     impl_->nearest = std::make_unique<NearestSource>(source, tri_labels, options.align);
+    impl_->triangle_labels = tri_labels;
+    if (options.method == "skeleton") {
+        impl_->analysed = analyse_mesh(source, options.analysis, options.skeleton, Progress(), report);
+        impl_->node_labels = majority_node_labels(impl_->analysed.skeleton, source, tri_labels);
+        report.data()["source_skeleton"] = {
+            {"nodes", impl_->analysed.skeleton.node_count()},
+            {"links", impl_->analysed.skeleton.links.size()}};
+    }
     report.set_counter("source_parts", labels.part_count());
 }
 
@@ -136,10 +159,20 @@ TargetResult PreparedSource::transfer(const Mesh& target, const Progress& progre
     StageTimer timer(result.report, "total");
     try {
         progress.check();
-        const RigidAlignment alignment = impl_->nearest->align(target, progress, result.report);
-        const auto tri = impl_->nearest->transfer(target, alignment, progress, result.report);
+        const TransferOptions& o = impl_->options;
+        std::vector<int> tri;
+        if (o.method == "skeleton") {
+            const AnalysedMesh analysed =
+                analyse_mesh(target, o.analysis, o.skeleton, progress, result.report);
+            tri = transfer_by_skeleton(impl_->source, impl_->analysed, impl_->node_labels, target,
+                                       analysed, o.correspond, o.skeleton_transfer, progress,
+                                       result.report);
+        } else {
+            const RigidAlignment alignment = impl_->nearest->align(target, progress, result.report);
+            tri = impl_->nearest->transfer(target, alignment, progress, result.report);
+        }
         result.labels = polygon_labels_from_triangles(target, tri);
-        result.report.data()["method"] = "nearest";
+        result.report.data()["method"] = o.method;
         result.ok = true;
     } catch (const CancelledError& e) {
         result.error = e.what();

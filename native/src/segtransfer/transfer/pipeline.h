@@ -9,6 +9,7 @@
 #include "segtransfer/core/progress.h"
 #include "segtransfer/core/report.h"
 #include "segtransfer/mesh/intake.h"
+#include "segtransfer/transfer/skeleton_method.h"
 
 #include <nlohmann/json.hpp>
 
@@ -21,10 +22,14 @@ namespace segtransfer {
 //! Options of the whole transfer; the JSON form (presets) has one object per stage, keyed by the
 //! stage name, plus the top-level fields.
 struct TransferOptions {
-    std::string method = "nearest";  //!< "nearest" (rigid alignment + nearest surface point)
+    std::string method = "nearest";  //!< "nearest" (rigid alignment + nearest surface point) or "skeleton" (skeleton correspondence, thesis ch. 3-5)
     int jobs = 0;                    //!< targets processed at once; 0 = one per core
     IntakeOptions intake;            //!< mesh intake (validation, repair)
     AlignOptions align;              //!< rigid alignment of the `nearest` method
+    AnalysisOptions analysis;        //!< MSP, MSP gradient, AGD, feature (`skeleton` method)
+    SkeletonOptions skeleton;        //!< MSP curve skeleton (`skeleton` method)
+    CorrespondOptions correspond;    //!< skeleton correspondence (`skeleton` method)
+    SkeletonTransferOptions skeleton_transfer;  //!< labels from the correspondence (`skeleton` method)
 };
 
 //! The methods this build knows, in the order `--help` lists them.
