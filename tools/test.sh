@@ -20,7 +20,7 @@ blender --background --factory-startup --python-exit-code 1 \
 
 echo "== C++ tests under ASan + UBSan (build/asan, preset asan; docs/reliability.md)"
 if /usr/bin/cmake --preset asan >/dev/null \
-   && asan_tests=$(/usr/bin/cmake --build build/asan --target help | sed -n 's/^\(test_[a-z_]*\): phony$/\1/p') \
+   && asan_tests=$(/usr/bin/cmake --build build/asan --target help 2>/dev/null | sed -n 's/^\(test_[a-z_]*\): phony$/\1/p') \
    && /usr/bin/cmake --build build/asan -j2 --target $asan_tests >build/asan/build.log 2>&1; then
   ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
