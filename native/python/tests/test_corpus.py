@@ -184,11 +184,8 @@ def test_fifty_targets_cancel_from_the_progress_callback(blob_mesh):
     mesh, labels = blob_mesh
     targets = fifty_targets()
     token = segtransfer.CancelToken()
-    calls_after_cancel = []
 
     def progress(fraction, what):
-        if token.cancelled:
-            calls_after_cancel.append(what)
         m = re.match(r"(\d+) of 50 targets done", what)
         if m and int(m.group(1)) >= 3:
             token.cancel()
