@@ -56,7 +56,7 @@ TEST(Volumetric, ProfileSmoothingKeepsTheBumpAndDropsTheNoise) {
     ASSERT_EQ(p.maxima.size(), 1u);
     EXPECT_NEAR(p.ratio[p.maxima[0]] * 4.8 - 2.3, 0.5, 0.1);
     o.smoothing_sigma = 0.0;  // unsmoothed, the noise gives many maxima
-    o.min_peak = 0.0;
+    o.min_prominence = 0.0;
     EXPECT_GT(msp_gradient_profile(r.skeleton, r.gradient, 0, o).maxima.size(), 1u);
 }
 

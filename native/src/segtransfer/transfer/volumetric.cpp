@@ -63,11 +63,17 @@ LinkProfile msp_gradient_profile(const Skeleton& skeleton, const std::vector<dou
             }
             p.smoothed[i] = sum / wsum;
         }
-    const double top = n ? *std::max_element(p.smoothed.begin(), p.smoothed.end()) : 0.0;
+    if (n == 0) return p;
+    const auto [lo_it, hi_it] = std::minmax_element(p.smoothed.begin(), p.smoothed.end());
+    const double range = *hi_it - *lo_it;
     for (int i = 1; i + 1 < n; ++i) {
         if (!(p.smoothed[i] > p.smoothed[i - 1] && p.smoothed[i] >= p.smoothed[i + 1])) continue;
         if (p.ratio[i] < options.end_margin || p.ratio[i] > 1.0 - options.end_margin) continue;
-        if (p.smoothed[i] < options.min_peak * top || top <= 0) continue;
+        // Prominence: the deepest dip on each side before higher ground (or the link end).
+        double left = p.smoothed[i], right = p.smoothed[i];
+        for (int j = i - 1; j >= 0 && p.smoothed[j] <= p.smoothed[i]; --j) left = std::min(left, p.smoothed[j]);
+        for (int j = i + 1; j < n && p.smoothed[j] <= p.smoothed[i]; ++j) right = std::min(right, p.smoothed[j]);
+        if (range <= 0 || p.smoothed[i] - std::max(left, right) < options.min_prominence * range) continue;
         p.maxima.push_back(i);
     }
     return p;

@@ -20,7 +20,7 @@ namespace segtransfer {
 
 struct VolumetricOptions {
     double smoothing_sigma = 0.05;  //!< Gaussian sigma of the profile smoothing / link length (the thesis gives no value)
-    double min_peak = 0.2;          //!< local maxima below this fraction of the profile's largest smoothed value are noise
+    double min_prominence = 0.1;    //!< a local maximum must rise this fraction of the smoothed profile's range above the lower of the two minima separating it from higher ground (else noise)
     double end_margin = 0.05;       //!< maxima within this link ratio of either end are ignored (the junction areas)
     double epsilon = 0.001;         //!< epsilon of eq. 5.1: keeps the capacity finite where the MSP gradient is 0
     int max_fuzzy_nodes = 24;       //!< most link nodes added on each side of a maximum while growing its fuzzy region to a ring
@@ -28,7 +28,7 @@ struct VolumetricOptions {
     double beta = 1.0;              //!< beta of eq. 5.2: weight of the squared MSP-gradient difference
     double skip_cost = 1e6;         //!< cost of leaving a boundary unmatched (large: as many pairs as possible, as in the thesis)
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VolumetricOptions, smoothing_sigma, min_peak,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VolumetricOptions, smoothing_sigma, min_prominence,
                                                 end_margin, epsilon, max_fuzzy_nodes, alpha, beta,
                                                 skip_cost)
 
