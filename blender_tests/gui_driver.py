@@ -53,8 +53,10 @@ def setup():
         bpy.data.objects.remove(obj)
     src = blob("Source", segments=64, rings=32)
     set_parts(src, parts_by_position(src))
-    targets = [blob(f"Target{i}", segments=64, rings=32, location=(3 * (i + 1), 0, 0),
-                    rotation=(0.1 * i, 0.2, 0.3 * i)) for i in range(8)]
+    # Enough work (24 targets of 9k faces) that Esc lands while targets are still waiting, even
+    # on a fast machine: the job takes several seconds, the driver polls every 50 ms.
+    targets = [blob(f"Target{i}", segments=96, rings=48, location=(3 * (i + 1), 0, 0),
+                    rotation=(0.1 * i, 0.2, 0.3 * i)) for i in range(24)]
     select(src, targets)
     props = bpy.context.scene.segtransfer
     props.samples = 8000  # slow enough to see progress and cancel in between targets
