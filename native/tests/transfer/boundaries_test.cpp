@@ -184,3 +184,20 @@ TEST(Boundaries, OptionsRoundTripThroughJson) {
     EXPECT_EQ(back.min_loop_edges, 7);
     EXPECT_EQ(nlohmann::json::object().get<BoundaryOptions>().min_loop_edges, 3);
 }
+
+TEST(Boundaries, InconsistentOrientationAtABorderIsReported) {
+    Mesh m = test::capsule(0.5, 2.0, 32);
+    const auto labels = labels_by(m, [](const Vec3& p) { return p.z() < 0.3 ? 0 : 1; });
+    // Flip one triangle of label 0 that touches the border.
+    for (int t = 0; t < m.triangle_count(); ++t) {
+        const double z = triangle_centroid(m, t).z();
+        if (labels[t] == 0 && z > 0.2) {
+            std::swap(m.triangles[t][1], m.triangles[t][2]);
+            break;
+        }
+    }
+    const MeshTopology topo = build_topology(m);
+    Report report;
+    extract_boundaries(m, topo, labels, {}, report);
+    EXPECT_TRUE(report.has("boundary_unoriented"));
+}
