@@ -35,7 +35,7 @@ echo "== Fuzzing (build/fuzz: clang, libFuzzer + ASan/UBSan, bounded; native/fuz
 fuzz_seconds=$([ "${CI:-}" = true ] && echo 20 || echo 5)  # 7 harnesses; longer runs: docs/reliability.md
 if { [ -f build/fuzz/build.ninja ] \
      || CC=clang CXX=clang++ /usr/bin/cmake -S . -B build/fuzz -G Ninja \
-          -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSEGTRANSFER_FUZZ=ON -DSEGTRANSFER_SANITIZE=ON \
+          -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DSEGTRANSFER_FUZZ=ON -DSEGTRANSFER_SANITIZE=ON \
           -DSEGTRANSFER_PYTHON=OFF -DSEGTRANSFER_TESTS=OFF -DSEGTRANSFER_BENCH=OFF >/dev/null; } \
    && /usr/bin/cmake --build build/fuzz -j2 --target fuzz_all >build/fuzz/build.log 2>&1; then
   mkdir -p build/fuzz/findings
