@@ -18,6 +18,14 @@ def test_toggle_says_it_needs_the_skeleton_method():
     if "skeleton" not in segtransfer.methods():
         assert "needs the skeleton method" in props.overlay_message
         assert skeleton_overlay.COLLECTION not in bpy.data.collections
+    else:  # both skeletons drawn, matched links in the same colours on both sides
+        assert props.overlay_message == ""
+        coll = bpy.data.collections[skeleton_overlay.COLLECTION]
+        curves = {o.name: o for o in coll.objects}
+        assert set(curves) == {"skeleton Source", "skeleton Target"}
+        colours = [{o.data.materials[s.material_index].name for s in o.data.splines}
+                   for o in curves.values()]
+        assert all(colours) and (colours[0] & colours[1]) - {"SegTransfer link (unmatched)"}
     props.show_skeletons = False
     assert props.overlay_message == ""
     assert skeleton_overlay.COLLECTION not in bpy.data.collections

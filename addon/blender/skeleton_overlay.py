@@ -47,8 +47,8 @@ def _material(index: int):
 
 
 def draw_skeleton(collection, name: str, nodes, links, link_match, matrix=None):
-    """A curve object: one poly spline per link (node index pairs), coloured by the match
-    group in ``link_match`` (-1 = unmatched, grey)."""
+    """A curve object: one poly spline per link (a chain of node indices, end to end), coloured
+    by the match group in ``link_match`` (-1 = unmatched, grey)."""
     nodes = np.asarray(nodes, dtype=float).reshape(-1, 3)
     curve = bpy.data.curves.new(name, "CURVE")
     curve.dimensions = "3D"
@@ -56,11 +56,14 @@ def draw_skeleton(collection, name: str, nodes, links, link_match, matrix=None):
     groups = sorted({int(m) for m in link_match})
     for g in groups:
         curve.materials.append(_material(g))
-    for (a, b), m in zip(links, link_match):
+    for chain, m in zip(links, link_match):
+        chain = [int(n) for n in chain]
+        if len(chain) < 2:
+            continue
         spline = curve.splines.new("POLY")
-        spline.points.add(1)
-        spline.points[0].co = (*nodes[a], 1.0)
-        spline.points[1].co = (*nodes[b], 1.0)
+        spline.points.add(len(chain) - 1)
+        for point, n in zip(spline.points, chain):
+            point.co = (*nodes[n], 1.0)
         spline.material_index = groups.index(int(m))
     obj = bpy.data.objects.new(name, curve)
     obj.show_in_front = True
@@ -89,8 +92,10 @@ def show(context) -> str:
         t = read_parts.mesh_input(target)
         result = module.skeleton_correspondence(source_mesh,
                                                 module.Mesh(t.positions, t.corners, t.sizes))
+        # One colour per matched pair: the group of a pair is its source link's index.
+        source_groups = [i if m >= 0 else -1 for i, m in enumerate(result["source_link_match"])]
         draw_skeleton(coll, f"skeleton {source.name}", result["source_nodes"],
-                      result["source_links"], result["source_link_match"])
+                      result["source_links"], source_groups)
         draw_skeleton(coll, f"skeleton {target.name}", result["target_nodes"],
                       result["target_links"], result["target_link_match"])
     return ""
