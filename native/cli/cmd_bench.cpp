@@ -63,24 +63,6 @@ double mean(const std::vector<double>& v) {
     return s / static_cast<double>(v.size());
 }
 
-std::vector<int> category_ids(const fs::path& psb, const std::string& category) {
-    std::vector<int> ids;
-    const fs::path dir = psb / "labels" / category;
-    if (!fs::is_directory(dir))
-        throw InputError(dir.string() + ": no such category folder (is --psb the unpacked benchmark?)");
-    for (const auto& entry : fs::directory_iterator(dir)) {
-        const std::string name = entry.path().filename().string();
-        const auto us = name.find("_labels.txt");
-        if (us == std::string::npos) continue;
-        try {
-            ids.push_back(std::stoi(name.substr(0, us)));
-        } catch (const std::exception&) {
-        }
-    }
-    std::sort(ids.begin(), ids.end());
-    return ids;
-}
-
 Model load_model(const fs::path& psb, const std::string& category, int id,
                  const IntakeOptions& intake) {
     Model m;
@@ -155,7 +137,7 @@ int run_bench(const BenchArgs& args) {
     nlohmann::json pairs_json = nlohmann::json::array();
     int total_pairs = 0;
     for (const auto& category : categories) {
-        auto ids = category_ids(psb, category);
+        auto ids = psb_category_ids(psb, category);
         if (ids.size() < 2) throw InputError(category + ": fewer than two labelled models");
         if (args.limit > 0 && static_cast<int>(ids.size()) > args.limit + 1) ids.resize(args.limit + 1);
         std::vector<Model> models(ids.size());

@@ -26,24 +26,6 @@
 
 namespace segtransfer::cli {
 
-// Defined in cmd_skeleton.cpp.
-struct SkeletonStageOptions {
-    IntakeOptions intake;
-    AnalysisOptions analysis;
-    SkeletonOptions skeleton;
-    CorrespondOptions correspond;
-};
-SkeletonStageOptions resolve_stage_options(const std::string& preset,
-                                           const std::vector<std::string>& sets);
-bool render_picture(const std::string& json_path, const std::string& png_path);
-struct Skeletonised {
-    Mesh mesh;
-    SurfaceFunctions functions;
-    Skeleton skeleton;
-};
-Skeletonised skeletonise(const std::string& path, const SkeletonStageOptions& o,
-                         const Progress& progress, Report& report);
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -66,7 +48,7 @@ const std::vector<std::string> kArticulated = {"Human", "FourLeg", "Ant",     "T
                                                "Hand",  "Plier",   "Airplane", "Chair"};
 
 void run_pair(const MatchArgs& a) {
-    const SkeletonStageOptions o = resolve_stage_options(a.preset, a.sets);
+    const TransferOptions o = resolve_options(a.preset, a.sets, "", -1);
     Report report;
     const Progress progress(terminal_progress("match"), nullptr);
     const Skeletonised s = skeletonise(a.source, o, progress, report);
@@ -90,26 +72,8 @@ struct Model {
     std::vector<int> node_labels;  // per skeleton node, category-wide label values
 };
 
-std::vector<int> category_ids(const fs::path& psb, const std::string& category) {
-    std::vector<int> ids;
-    const fs::path dir = psb / "labels" / category;
-    if (!fs::is_directory(dir))
-        throw InputError(dir.string() + ": no such category folder (is --psb the unpacked benchmark?)");
-    for (const auto& entry : fs::directory_iterator(dir)) {
-        const std::string name = entry.path().filename().string();
-        const auto us = name.find("_labels.txt");
-        if (us == std::string::npos) continue;
-        try {
-            ids.push_back(std::stoi(name.substr(0, us)));
-        } catch (const std::exception&) {
-        }
-    }
-    std::sort(ids.begin(), ids.end());
-    return ids;
-}
-
 Model load_model(const fs::path& psb, const std::string& category, int id,
-                 const SkeletonStageOptions& o, std::map<std::string, int>& names) {
+                 const TransferOptions& o, std::map<std::string, int>& names) {
     Model m;
     m.id = id;
     Report report;
@@ -137,7 +101,7 @@ struct Row {
 };
 
 void run_psb(const MatchArgs& a) {
-    const SkeletonStageOptions o = resolve_stage_options(a.preset, a.sets);
+    const TransferOptions o = resolve_options(a.preset, a.sets, "", -1);
     const fs::path psb = a.psb;
     std::vector<std::string> categories = a.categories;
     if (categories.empty()) {
@@ -154,7 +118,7 @@ void run_psb(const MatchArgs& a) {
                 "min", "matched", "tree", "max", "ms/pair", "ms max");
     std::vector<Row> rows;
     for (const std::string& category : categories) {
-        std::vector<int> ids = category_ids(psb, category);
+        std::vector<int> ids = psb_category_ids(psb, category);
         if (ids.size() < 2) continue;
         if (a.limit > 0 && static_cast<int>(ids.size()) > a.limit + 1) ids.resize(a.limit + 1);
         std::map<std::string, int> names;

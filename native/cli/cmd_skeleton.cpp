@@ -22,39 +22,6 @@
 
 namespace segtransfer::cli {
 
-//! Options of the stages up to the correspondence, from a preset and --set overrides.
-struct SkeletonStageOptions {
-    IntakeOptions intake;
-    AnalysisOptions analysis;
-    SkeletonOptions skeleton;
-    CorrespondOptions correspond;
-};
-
-SkeletonStageOptions resolve_stage_options(const std::string& preset,
-                                           const std::vector<std::string>& sets) {
-    nlohmann::json j = preset.empty() ? nlohmann::json::object() : load_preset(preset);
-    for (const auto& s : sets) {
-        const auto eq = s.find('=');
-        const auto dot = s.find('.');
-        if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-            throw InputError("--set '" + s + "': expected STAGE.KEY=VALUE (e.g. correspond.t_n=0.03)");
-        nlohmann::json value;
-        try {
-            value = nlohmann::json::parse(s.substr(eq + 1));
-        } catch (const nlohmann::json::parse_error&) {
-            value = s.substr(eq + 1);
-        }
-        j[s.substr(0, dot)][s.substr(dot + 1, eq - dot - 1)] = value;
-    }
-    SkeletonStageOptions o;
-    // Only the stages this verb runs; a preset's other stages (align, ...) are not ours to check.
-    if (j.contains("intake")) apply_options(o.intake, j["intake"], "intake");
-    if (j.contains("analysis")) apply_options(o.analysis, j["analysis"], "analysis");
-    if (j.contains("skeleton")) apply_options(o.skeleton, j["skeleton"], "skeleton");
-    if (j.contains("correspond")) apply_options(o.correspond, j["correspond"], "correspond");
-    return o;
-}
-
 //! Runs tools/render_skeleton.py on a JSON file written by `skeleton` or `match`; prints why
 //! when it cannot (no python3, no matplotlib) and returns false.
 bool render_picture(const std::string& json_path, const std::string& png_path) {
@@ -100,13 +67,7 @@ bool render_picture(const std::string& json_path, const std::string& png_path) {
 }
 
 //! Mesh -> analysis -> skeleton, errors naming the file.
-struct Skeletonised {
-    Mesh mesh;
-    SurfaceFunctions functions;
-    Skeleton skeleton;
-};
-
-Skeletonised skeletonise(const std::string& path, const SkeletonStageOptions& o,
+Skeletonised skeletonise(const std::string& path, const TransferOptions& o,
                          const Progress& progress, Report& report) {
     Skeletonised s;
     s.mesh = load_mesh(path, o.intake, report);
@@ -127,7 +88,7 @@ struct SkeletonArgs {
 };
 
 void run_skeleton(const SkeletonArgs& a) {
-    const SkeletonStageOptions o = resolve_stage_options(a.preset, a.sets);
+    const TransferOptions o = resolve_options(a.preset, a.sets, "", -1);
     Report report;
     const Progress progress(terminal_progress("skeleton"), nullptr);
     const Skeletonised s = skeletonise(a.mesh, o, progress, report);

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
@@ -67,6 +68,25 @@ ProgressCallback terminal_progress(const std::string& prefix) {
         if (fraction >= 1.0) std::fprintf(stderr, "\n");
         std::fflush(stderr);
     };
+}
+
+std::vector<int> psb_category_ids(const std::filesystem::path& psb, const std::string& category) {
+    std::vector<int> ids;
+    const std::filesystem::path dir = psb / "labels" / category;
+    if (!std::filesystem::is_directory(dir))
+        throw InputError(dir.string() + ": no such category folder (is --psb the unpacked benchmark?)");
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        const std::string name = entry.path().filename().string();
+        const auto us = name.find("_labels.txt");
+        if (us == std::string::npos) continue;
+        try {
+            ids.push_back(std::stoi(name.substr(0, us)));
+        } catch (const std::exception&) {
+            // not a model's labels file
+        }
+    }
+    std::sort(ids.begin(), ids.end());
+    return ids;
 }
 
 std::string file_stem(const std::string& path) {

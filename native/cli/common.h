@@ -3,9 +3,13 @@
 //! What several verbs share: loading a mesh file into a validated Mesh with the file named in
 //! errors, resolving options from --preset/--set, and a progress line on a terminal.
 
+#include "segtransfer/analysis/surface_functions.h"
 #include "segtransfer/core/mesh.h"
 #include "segtransfer/core/progress.h"
+#include "segtransfer/skeleton/skeleton.h"
 #include "segtransfer/transfer/pipeline.h"
+
+#include <filesystem>
 
 #include <CLI/CLI.hpp>
 
@@ -34,6 +38,22 @@ struct OptionArgs {
 
 //! A progress callback that redraws one line on stderr when stderr is a terminal.
 ProgressCallback terminal_progress(const std::string& prefix);
+
+//! The model ids of a category of the unpacked benchmark (from labels/<category>/), ascending.
+std::vector<int> psb_category_ids(const std::filesystem::path& psb, const std::string& category);
+
+//! A mesh file read, analysed and skeletonised (the `skeleton` and `match` verbs).
+struct Skeletonised {
+    Mesh mesh;
+    SurfaceFunctions functions;
+    Skeleton skeleton;
+};
+Skeletonised skeletonise(const std::string& path, const TransferOptions& o, const Progress& progress,
+                         Report& report);
+
+//! Runs tools/render_skeleton.py on a JSON file written by `skeleton` or `match`; false (with a
+//! message on stderr) when Python or matplotlib is missing.
+bool render_picture(const std::string& json_path, const std::string& png_path);
 
 //! File name without folders and without the extension (`a/b/12.off` -> `12`).
 std::string file_stem(const std::string& path);
