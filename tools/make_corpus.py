@@ -509,6 +509,10 @@ def build():
     entry("ply_huge_count", "binary PLY header claiming 4e9 vertices", "error",
           mesh=put("huge_count.ply", ply_binary(tgt[0][:5], [], vertex_count=4000000000)),
           kind="io", message=r"huge_count\.ply", blender="file")
+    junk = ply_binary(*tgt).replace(b"element face", b"element junk 999999999999999999\nelement face", 1)
+    entry("ply_empty_element_huge_count",
+          "binary PLY with an extra property-less element of count 1e18 (fuzz_ply timeout)", "ok",
+          mesh=put("empty_element_huge_count.ply", junk), blender="file")
     entry("ply_garbage_header", "a PLY whose header never ends", "error",
           mesh=put("garbage.ply", b"ply\nformat ascii 1.0\nelement vertex 3\n" + b"x" * 300),
           kind="io", message=r"garbage\.ply", blender="file")

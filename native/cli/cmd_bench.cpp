@@ -197,6 +197,7 @@ int run_bench(const BenchArgs& args) {
             pj["seconds"] = r.seconds;
             pj["CD"] = metrics[i].cd;
             pj["RI"] = metrics[i].ri;
+            pj["data"] = r.report.data();  // what the method measured (alignment, matching, ...)
             pairs_json.push_back(pj);
         }
         for (size_t i = 0; i < results.size(); ++i) reference_mean.add(reference[i]);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -279,6 +280,30 @@ TEST(PlyFiles, GarbageCountsAreRefusedBeforeAllocating) {
     data += std::string(36, '\0');
     data += std::string("\xff\xff\xff\x7f", 4) + std::string(12, '\0');
     EXPECT_TRUE(contains(read_error(dir.write("list.ply", data)), "binary data ends early (face 0 of 1)"));
+}
+
+// Regression (fuzz_ply timeout, CI 2026-12-15): an element without properties takes no bytes,
+// so a huge count of it used to loop for ever; a second vertex element is refused.
+TEST(PlyFiles, ElementsWithoutPropertiesCostNothingWhateverTheirCount) {
+    TempDir dir;
+    std::string data = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                       "property float y\nproperty float z\nelement junk 999999999999999999\n"
+                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    data.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+    const int corners[3] = {0, 1, 2};
+    data += '\3';
+    data.append(reinterpret_cast<const char*>(corners), sizeof corners);
+    const auto start = std::chrono::steady_clock::now();
+    const PolygonSoup soup = read_mesh_file(dir.write("junk.ply", data));
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(1));
+    EXPECT_EQ(soup.positions.size(), 3u);
+    EXPECT_EQ(soup.indices, (std::vector<int>{0, 1, 2}));
+    const std::string twice = dir.write(
+        "twice.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+                     "property float z\nelement vertex 0\nproperty float x\nproperty float y\n"
+                     "property float z\nend_header\n");
+    EXPECT_EQ(read_error(twice), twice + ":7: a second vertex element");
 }
 
 TEST(PlyFiles, AsciiAndItsErrors) {

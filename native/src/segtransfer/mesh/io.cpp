@@ -391,8 +391,11 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
 
     // Where the vertex coordinates and the face corners are.
     long long nv = 0;
+    bool have_vertex = false;
     for (const PlyElement& e : elements) {
         if (e.name == "vertex") {
+            if (have_vertex) io_fail_line(path, e.line, "a second vertex element");
+            have_vertex = true;
             nv = e.count;
             for (const char* axis : {"x", "y", "z"})
                 if (std::none_of(e.properties.begin(), e.properties.end(),
@@ -495,8 +498,11 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
     for (const PlyElement& e : elements) {
         if (e.name == "face") {
             soup.sizes.reserve(capped(e.count));
-            soup.indices.reserve(capped(e.count * 3));
+            soup.indices.reserve(capped(e.count) * 3);
         }
+        // An element without properties takes no bytes: nothing to read, however large its
+        // count (looping over a count of 1e18 would never end).
+        if (e.properties.empty()) continue;
         auto ends_early = [&](long long i) {
             io_fail(path, "binary data ends early (" + e.name + " " + str(i) + " of " +
                               str(e.count) + ")");
