@@ -198,6 +198,9 @@ int run_bench(const BenchArgs& args) {
             pj["CD"] = metrics[i].cd;
             pj["RI"] = metrics[i].ri;
             pj["data"] = r.report.data();  // what the method measured (alignment, matching, ...)
+            for (const auto& [method, labels] : r.alternatives)  // `auto`: every method it ran
+                pj["alternatives"][method] =
+                    label_accuracy(t.mesh, Labels{labels, source.labels.names}, t.labels);
             pairs_json.push_back(pj);
         }
         for (size_t i = 0; i < results.size(); ++i) reference_mean.add(reference[i]);

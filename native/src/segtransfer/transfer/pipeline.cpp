@@ -23,7 +23,7 @@ namespace segtransfer {
 
 namespace fs = std::filesystem;
 
-std::vector<std::string> transfer_methods() { return {"nearest", "skeleton"}; }
+std::vector<std::string> transfer_methods() { return {"auto", "nearest", "skeleton"}; }
 
 nlohmann::json options_to_json(const TransferOptions& options) {
     return {{"method", options.method},
@@ -33,7 +33,8 @@ nlohmann::json options_to_json(const TransferOptions& options) {
             {"analysis", options.analysis},
             {"skeleton", options.skeleton},
             {"correspond", options.correspond},
-            {"skeleton_transfer", options.skeleton_transfer}};
+            {"skeleton_transfer", options.skeleton_transfer},
+            {"auto", options.auto_method}};
 }
 
 TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions& base) {
@@ -66,6 +67,8 @@ TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions
             apply_options(out.correspond, value, "correspond");
         } else if (key == "skeleton_transfer") {
             apply_options(out.skeleton_transfer, value, "skeleton_transfer");
+        } else if (key == "auto") {
+            apply_options(out.auto_method, value, "auto");
         } else if (key == "name" || key == "description") {
             // preset metadata, not an option
         } else {
@@ -124,23 +127,103 @@ struct PreparedSource::Impl {
     const Mesh& source;
     Labels labels;  // per polygon
     TransferOptions options;
-    std::unique_ptr<NearestSource> nearest;
-    AnalysedMesh analysed;                // `skeleton` method only
+    std::unique_ptr<NearestSource> nearest_source;
+    AnalysedMesh analysed;                // `skeleton` and `auto` only
     std::vector<int> triangle_labels;
     std::vector<int> node_labels;         // source skeleton node -> majority part
+    AreaShares shares;                    // part -> share of the source's area
+
+    std::vector<int> nearest(const Mesh& target, const Progress& progress, Report& report) const;
+    std::vector<int> skeleton(const Mesh& target, const Progress& progress, Report& report) const;
+    std::vector<int> automatic(const Mesh& target, const Progress& progress, TargetResult& result) const;
 };
+
+namespace {
+
+// Progress of a sub-task mapped onto [from, to] of the caller's.
+Progress sub_progress(const Progress& progress, double from, double to) {
+    return Progress(
+        [&progress, from, to](double f, const std::string& what) {
+            progress.report(from + (to - from) * f, what);
+        },
+        progress.cancel_token());
+}
+
+}  // namespace
+
+std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progress& progress,
+                                               Report& report) const {
+    const RigidAlignment alignment = nearest_source->align(target, progress, report);
+    return nearest_source->transfer(target, alignment, progress, report);
+}
+
+std::vector<int> PreparedSource::Impl::skeleton(const Mesh& target, const Progress& progress,
+                                                Report& report) const {
+    const AnalysedMesh target_analysis =
+        analyse_mesh(target, options.analysis, options.skeleton, progress, report);
+    return transfer_by_skeleton(source, analysed, node_labels, target, target_analysis,
+                                options.correspond, options.skeleton_transfer, progress, report);
+}
+
+std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progress& progress,
+                                                 TargetResult& result) const {
+    Report& report = result.report;
+    AutoCandidate rigid;
+    rigid.triangle_labels = nearest(target, sub_progress(progress, 0.0, 0.15), report);
+    rigid.ok = true;
+    rigid.chamfer = report.data()["align"].value("chamfer", -1.0);
+    rigid.share_distance = share_distance(part_area_shares(target, rigid.triangle_labels), shares);
+    AutoCandidate skel;
+    try {
+        skel.triangle_labels = skeleton(target, sub_progress(progress, 0.15, 1.0), report);
+        skel.ok = true;
+        const auto& d = report.data()["skeleton_transfer"];
+        const double nodes = d.value("target_nodes", 0.0);
+        skel.matched_share = nodes > 0 ? d.value("target_nodes_matched", 0.0) / nodes : 0.0;
+        skel.share_distance =
+            share_distance(part_area_shares(target, skel.triangle_labels), shares);
+    } catch (const CancelledError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        skel.error = "out of memory";
+    } catch (const std::exception& e) {
+        skel.error = e.what();
+    }
+    const AutoChoice choice = choose_auto(rigid, skel, options.auto_method);
+    if (!skel.ok)
+        report.warn("auto_skeleton_failed",
+                    "the skeleton method failed (" + skel.error + "); nearest decided", "target");
+    nlohmann::json skeleton_json = {{"ok", skel.ok}};
+    if (skel.ok) {
+        skeleton_json["matched_share"] = skel.matched_share;
+        skeleton_json["share_distance"] = skel.share_distance;
+    } else {
+        skeleton_json["error"] = skel.error;
+    }
+    report.data()["auto"] = {
+        {"method", choice.method},
+        {"reason", choice.reason},
+        {"nearest", {{"chamfer", rigid.chamfer}, {"share_distance", rigid.share_distance}}},
+        {"skeleton", skeleton_json}};
+    result.alternatives["nearest"] = polygon_labels_from_triangles(target, rigid.triangle_labels);
+    if (skel.ok)
+        result.alternatives["skeleton"] = polygon_labels_from_triangles(target, skel.triangle_labels);
+    return choice.method == "skeleton" ? std::move(skel.triangle_labels)
+                                       : std::move(rigid.triangle_labels);
+}
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
-    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}}) {
+    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
         throw InputError("the source has no labelled faces");
-    impl_->nearest = std::make_unique<NearestSource>(source, tri_labels, options.align);
+    impl_->nearest_source = std::make_unique<NearestSource>(source, tri_labels, options.align);
     impl_->triangle_labels = tri_labels;
-    if (options.method == "skeleton") {
+    impl_->shares = part_area_shares(source, tri_labels);
+    if (options.method != "nearest") {
         impl_->analysed = analyse_mesh(source, options.analysis, options.skeleton, Progress(), report);
         impl_->node_labels = majority_node_labels(impl_->analysed.skeleton, source, tri_labels);
         report.data()["source_skeleton"] = {
@@ -161,16 +244,9 @@ TargetResult PreparedSource::transfer(const Mesh& target, const Progress& progre
         progress.check();
         const TransferOptions& o = impl_->options;
         std::vector<int> tri;
-        if (o.method == "skeleton") {
-            const AnalysedMesh analysed =
-                analyse_mesh(target, o.analysis, o.skeleton, progress, result.report);
-            tri = transfer_by_skeleton(impl_->source, impl_->analysed, impl_->node_labels, target,
-                                       analysed, o.correspond, o.skeleton_transfer, progress,
-                                       result.report);
-        } else {
-            const RigidAlignment alignment = impl_->nearest->align(target, progress, result.report);
-            tri = impl_->nearest->transfer(target, alignment, progress, result.report);
-        }
+        if (o.method == "skeleton") tri = impl_->skeleton(target, progress, result.report);
+        else if (o.method == "nearest") tri = impl_->nearest(target, progress, result.report);
+        else tri = impl_->automatic(target, progress, result);
         result.labels = polygon_labels_from_triangles(target, tri);
         result.report.data()["method"] = o.method;
         result.ok = true;

@@ -9,10 +9,12 @@
 #include "segtransfer/core/progress.h"
 #include "segtransfer/core/report.h"
 #include "segtransfer/mesh/intake.h"
+#include "segtransfer/transfer/auto_method.h"
 #include "segtransfer/transfer/skeleton_method.h"
 
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -22,7 +24,7 @@ namespace segtransfer {
 //! Options of the whole transfer; the JSON form (presets) has one object per stage, keyed by the
 //! stage name, plus the top-level fields.
 struct TransferOptions {
-    std::string method = "nearest";  //!< "nearest" (rigid alignment + nearest surface point) or "skeleton" (skeleton correspondence, thesis ch. 3-5)
+    std::string method = "nearest";  //!< "auto" (both below, the more plausible per target), "nearest" (rigid alignment + nearest surface point) or "skeleton" (skeleton correspondence, thesis ch. 3-5)
     int jobs = 0;                    //!< targets processed at once; 0 = one per core
     IntakeOptions intake;            //!< mesh intake (validation, repair)
     AlignOptions align;              //!< rigid alignment of the `nearest` method
@@ -30,6 +32,7 @@ struct TransferOptions {
     SkeletonOptions skeleton;        //!< MSP curve skeleton (`skeleton` method)
     CorrespondOptions correspond;    //!< skeleton correspondence (`skeleton` method)
     SkeletonTransferOptions skeleton_transfer;  //!< labels from the correspondence (`skeleton` method)
+    AutoOptions auto_method;         //!< the choice between the two (`auto` method; JSON key "auto")
 };
 
 //! The methods this build knows, in the order `--help` lists them.
@@ -56,6 +59,9 @@ struct TargetResult {
     std::vector<int> labels;  //!< per original polygon of the target, -1 = unassigned
     Report report;
     double seconds = 0;
+    //! `auto` only: the labels (per original polygon) of every method that ran, by method name,
+    //! so a caller can compare them; the chosen one is also in `labels`.
+    std::map<std::string, std::vector<int>> alternatives;
 };
 
 //! A source prepared once (validated labels, alignment structures) and reused for every target.

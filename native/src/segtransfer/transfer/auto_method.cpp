@@ -1,0 +1,68 @@
+#include "segtransfer/transfer/auto_method.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace segtransfer {
+
+AreaShares part_area_shares(const Mesh& mesh, const std::vector<int>& triangle_labels) {
+    AreaShares shares;
+    const auto areas = triangle_areas(mesh);
+    double total = 0;
+    for (size_t t = 0; t < areas.size() && t < triangle_labels.size(); ++t) {
+        total += areas[t];
+        if (triangle_labels[t] >= 0) shares[triangle_labels[t]] += areas[t];
+    }
+    if (total > 0)
+        for (auto& [label, share] : shares) share /= total;
+    return shares;
+}
+
+double share_distance(const AreaShares& a, const AreaShares& b) {
+    double d = 0;
+    for (const auto& [label, share] : a) {
+        const auto it = b.find(label);
+        d += std::abs(share - (it == b.end() ? 0.0 : it->second));
+    }
+    for (const auto& [label, share] : b)
+        if (!a.count(label)) d += share;
+    return 0.5 * d;
+}
+
+namespace {
+
+std::string number(double x) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3g", x);
+    return buffer;
+}
+
+}  // namespace
+
+AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skeleton,
+                       const AutoOptions& options) {
+    if (!skeleton.ok)
+        return {"nearest", "the skeleton method failed on this target (" + skeleton.error + ")"};
+    if (nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer)
+        return {"nearest", "the rigid alignment fits closely (chamfer " + number(nearest.chamfer) +
+                               " <= " + number(options.trust_chamfer) + ")"};
+    if (skeleton.matched_share < options.min_matched_share)
+        return {"nearest", "the skeleton correspondence labelled only " +
+                               number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
+                               number(100 * options.min_matched_share) + "%)"};
+    if (skeleton.share_distance > options.max_share_distance)
+        return {"nearest", "the skeleton result's part areas differ from the source's by " +
+                               number(skeleton.share_distance) + " (> " +
+                               number(options.max_share_distance) + ")"};
+    if (skeleton.share_distance + options.share_margin < nearest.share_distance)
+        return {"skeleton", "the rigid alignment is loose (chamfer " + number(nearest.chamfer) +
+                                ") and the skeleton result's part areas are closer to the source's (" +
+                                number(skeleton.share_distance) + " vs " +
+                                number(nearest.share_distance) + ")"};
+    return {"nearest", "the skeleton result's part areas are not closer to the source's (" +
+                           number(skeleton.share_distance) + " vs " +
+                           number(nearest.share_distance) + ")"};
+}
+
+}  // namespace segtransfer

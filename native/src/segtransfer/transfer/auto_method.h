@@ -1,0 +1,56 @@
+#pragma once
+//! \file auto_method.h
+//! The `auto` method: run `nearest` and `skeleton` on a target and keep, for the whole target,
+//! the one whose result is more plausible; the report says which decided and why
+//! (docs/stages/transfer.md, "auto"). Plausibility uses only what is known without ground
+//! truth: how well the rigid alignment fits (its chamfer), how much of the source skeleton the
+//! correspondence matched, and how far each result's part areas are from the source's.
+
+#include "segtransfer/core/mesh.h"
+
+#include <nlohmann/json.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace segtransfer {
+
+struct AutoOptions {
+    double trust_chamfer = 0.02;       //!< nearest decides outright when its alignment chamfer (mean surface distance / mesh radius) is at most this
+    double min_matched_share = 0.5;    //!< skeleton is considered only when its correspondence labelled at least this share of the target's skeleton nodes directly (not by propagation)
+    double share_margin = 0.02;        //!< skeleton replaces nearest only when its part-area distance to the source is smaller by more than this (total variation, 0-1)
+    double max_share_distance = 0.35;  //!< a result whose part areas differ from the source's by more than this (total variation) is implausible
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
+                                                share_margin, max_share_distance)
+
+//! Share of the total area per label value (unassigned triangles count in the total; label
+//! values may be sparse, hence a map).
+using AreaShares = std::map<int, double>;
+AreaShares part_area_shares(const Mesh& mesh, const std::vector<int>& triangle_labels);
+
+//! Total variation distance between two share maps (0 = same areas, 1 = disjoint).
+double share_distance(const AreaShares& a, const AreaShares& b);
+
+//! One method's result on a target, as the chooser sees it.
+struct AutoCandidate {
+    bool ok = false;
+    std::string error;                 //!< why it failed, when !ok
+    std::vector<int> triangle_labels;
+    double share_distance = 1.0;       //!< part areas against the source's
+    double chamfer = -1.0;             //!< nearest only: alignment chamfer
+    double matched_share = -1.0;       //!< skeleton only: directly matched share of target nodes
+};
+
+struct AutoChoice {
+    std::string method;  //!< "nearest" or "skeleton"
+    std::string reason;  //!< one sentence for the report
+};
+
+//! The decision rule (documented in docs/stages/transfer.md). `nearest` must be ok; a failed
+//! skeleton candidate falls back to nearest.
+AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skeleton,
+                       const AutoOptions& options);
+
+}  // namespace segtransfer

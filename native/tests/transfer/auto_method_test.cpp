@@ -1,0 +1,109 @@
+#include "fixtures/shapes.h"
+#include "segtransfer/eval/metrics.h"
+#include "segtransfer/mesh/intake.h"
+#include "segtransfer/transfer/auto_method.h"
+#include "segtransfer/transfer/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+using namespace segtransfer;
+
+namespace {
+
+// Two triangles of area 0.5 and one of area 2.
+Mesh three_triangles() {
+    Mesh m;
+    m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {3, 0, 0}, {4, 0, 0},
+                   {3, 1, 0}, {6, 0, 0}, {8, 0, 0}, {6, 2, 0}};
+    m.triangles = {{0, 1, 2}, {3, 4, 5}, {6, 7, 8}};
+    return m;
+}
+
+AutoCandidate candidate(double share_distance, double chamfer = -1, double matched = -1) {
+    AutoCandidate c;
+    c.ok = true;
+    c.share_distance = share_distance;
+    c.chamfer = chamfer;
+    c.matched_share = matched;
+    return c;
+}
+
+}  // namespace
+
+TEST(AutoMethod, AreaSharesAreAreaWeightedAndSparseLabelsAreFine) {
+    const Mesh m = three_triangles();
+    const AreaShares s = part_area_shares(m, {7, 2000000000, -1});
+    ASSERT_EQ(s.size(), 2u);
+    EXPECT_DOUBLE_EQ(s.at(7), 0.5 / 3.0);
+    EXPECT_DOUBLE_EQ(s.at(2000000000), 0.5 / 3.0);  // the unassigned one counts in the total
+    EXPECT_DOUBLE_EQ(share_distance(s, s), 0.0);
+    EXPECT_DOUBLE_EQ(share_distance({{0, 1.0}}, {{1, 1.0}}), 1.0);
+    const AreaShares a{{0, 0.5}, {1, 0.5}}, b{{0, 0.8}, {2, 0.2}};
+    EXPECT_DOUBLE_EQ(share_distance(a, b), 0.5 * (0.3 + 0.5 + 0.2));
+    EXPECT_DOUBLE_EQ(share_distance(a, b), share_distance(b, a));
+}
+
+TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
+    const AutoOptions o;
+    AutoCandidate failed;
+    failed.error = "no skeleton";
+    AutoChoice c = choose_auto(candidate(0.3, 0.1), failed, o);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("no skeleton"), std::string::npos) << c.reason;
+
+    c = choose_auto(candidate(0.3, o.trust_chamfer / 2), candidate(0.0, -1, 1.0), o);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("fits closely"), std::string::npos) << c.reason;
+
+    c = choose_auto(candidate(0.3, 0.1), candidate(0.0, -1, o.min_matched_share / 2), o);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("labelled only"), std::string::npos) << c.reason;
+
+    c = choose_auto(candidate(0.9, 0.1), candidate(o.max_share_distance + 0.01, -1, 1.0), o);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("differ from the source"), std::string::npos) << c.reason;
+
+    c = choose_auto(candidate(0.3, 0.1), candidate(0.3 - 2 * o.share_margin, -1, 1.0), o);
+    EXPECT_EQ(c.method, "skeleton");
+    EXPECT_NE(c.reason.find("loose"), std::string::npos) << c.reason;
+
+    c = choose_auto(candidate(0.3, 0.1), candidate(0.3 - o.share_margin / 2, -1, 1.0), o);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("not closer"), std::string::npos) << c.reason;
+}
+
+// End to end: both methods run, the choice is reported, the labels are the chosen method's.
+TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
+    fixtures::ShapeParams p;
+    p.target_faces = 4000;
+    const fixtures::Shape source_shape = fixtures::make_shape(p);
+    p.pose = 1.0;
+    p.seed = 3;
+    const fixtures::Shape posed_shape = fixtures::make_shape(p);
+    Report intake_report;
+    const Mesh source = intake_polygons(source_shape.soup, {}, intake_report);
+    const Mesh posed = intake_polygons(posed_shape.soup, {}, intake_report);
+    TransferOptions options;
+    options.method = "auto";
+    Report report;
+    const auto results =
+        transfer_labels(source, source_shape.labels, {&source, &posed}, options, Progress(), report);
+    ASSERT_EQ(results.size(), 2u);
+    for (const auto& r : results) {
+        ASSERT_TRUE(r.ok) << r.error;
+        const auto& d = r.report.data().at("auto");
+        const std::string method = d.at("method");
+        ASSERT_TRUE(method == "nearest" || method == "skeleton") << method;
+        EXPECT_FALSE(d.at("reason").get<std::string>().empty());
+        ASSERT_EQ(r.alternatives.count("nearest"), 1u);
+        ASSERT_EQ(r.alternatives.count(method), 1u);
+        EXPECT_EQ(r.labels, r.alternatives.at(method));
+    }
+    // Onto itself the alignment is exact: nearest decides and returns the source's labels.
+    EXPECT_EQ(results[0].report.data().at("auto").at("method"), "nearest");
+    EXPECT_GE(label_accuracy(source, Labels{results[0].labels, source_shape.labels.names},
+                             source_shape.labels),
+              0.99);
+}
