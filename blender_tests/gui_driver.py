@@ -24,6 +24,19 @@ from fixtures import blob, parts_by_position, select, set_parts  # noqa: E402
 
 state = {"phase": "start", "t0": time.monotonic(), "status_texts": []}
 
+# Times of the 3D view's redraws. Right after the scene is built the viewport keeps redrawing
+# while it accumulates its anti-aliasing samples (8 by default), and under Mesa's software GL
+# with 25 dense meshes one redraw takes about a second, more while the transfer uses every
+# core. Blender handles events only between redraws, so an Esc pressed then waited for them
+# (often until the job had finished: the "late Esc" of docs/addon.md). A user clicks Transfer
+# in a settled view; so does this driver.
+view_draws: list[float] = []
+SETTLED_AFTER = 1.5  # seconds without a 3D-view redraw
+
+
+def _view_drawn():
+    view_draws.append(time.monotonic())
+
 
 def finish(extra):
     from addon.blender import operators
@@ -63,6 +76,8 @@ def setup():
     props.icp_iterations = 60
     win, area, region = view3d()
     area.spaces[0].show_region_ui = True  # the sidebar, so the panel draws
+    state["draw_handler"] = bpy.types.SpaceView3D.draw_handler_add(_view_drawn, (), "WINDOW",
+                                                                   "POST_PIXEL")
 
 
 def tick():
@@ -70,7 +85,7 @@ def tick():
 
     try:
         phase = state["phase"]
-        if time.monotonic() - state["t0"] > 60:
+        if time.monotonic() - state["t0"] > 150:
             finish({"error": "timed out in phase " + phase})
             return None
         if phase == "start":
@@ -78,6 +93,11 @@ def tick():
             state["phase"] = "invoke"
             return 0.5
         if phase == "invoke":
+            now = time.monotonic()
+            if not view_draws or now - view_draws[-1] < SETTLED_AFTER:
+                return 0.1  # the viewport is still redrawing (anti-aliasing samples)
+            bpy.types.SpaceView3D.draw_handler_remove(state.pop("draw_handler"), "WINDOW")
+            state["view_redraws_before_invoke"] = len(view_draws)
             win, area, region = view3d()
             with bpy.context.temp_override(window=win, area=area, region=region):
                 state["invoke_result"] = sorted(bpy.ops.segtransfer.transfer("INVOKE_DEFAULT"))
@@ -92,11 +112,14 @@ def tick():
                 win = bpy.context.window_manager.windows[0]
                 win.event_simulate(type="ESC", value="PRESS")
                 win.event_simulate(type="ESC", value="RELEASE")
+                state["esc_sent"] = time.monotonic()
                 state["phase"] = "cancelling"
             return 0.05
         if phase == "cancelling":
+            if operators.last_run.get("esc") and "esc_seconds" not in state:
+                state["esc_seconds"] = time.monotonic() - state["esc_sent"]  # +- one 0.1 s tick
             if "written" in operators.last_run:
-                finish({k: v for k, v in state.items() if k != "t0"})
+                finish({k: v for k, v in state.items() if k not in ("t0", "esc_sent")})
                 return None
             return 0.1
     except Exception:

@@ -23,6 +23,7 @@ from conftest import ROOT
 from fixtures import link, select, set_face_maps_3x, snapshot_all
 
 from addon.blender import operators
+from addon.core import parts as P
 
 sys.path.insert(0, str(ROOT / "tools"))
 import make_corpus  # noqa: E402
@@ -70,7 +71,9 @@ def source_parts(entry, polygon_count):
 
 def set_named_parts(obj, labels, names):
     """Face maps on 3.x; on 4.x+ what Blender's conversion makes of them: INT ``face_maps`` + a
-    BOOLEAN per map, renamed ``.temp_face_map_<k>`` where the name is taken (``position``)."""
+    BOOLEAN per map, renamed ``.temp_face_map_<k>`` where the name is taken (``position``).
+    Returns the part names the add-on must read: on 4.x+ a map under a hidden or Blender-own
+    name (``sharp_face``, ``.select_poly``) is ``face_map_<k>``, never named after that."""
     if bpy.app.version < (4, 0, 0):
         set_face_maps_3x(obj, labels, names)
         return names
@@ -81,24 +84,26 @@ def set_named_parts(obj, labels, names):
         # a taken or reserved name (material_index must be INT) gives None
         attr = None if me.attributes.get(name) is not None else \
             me.attributes.new(name, "BOOLEAN", "FACE")
-        expected.append(name if attr is not None else f"face_map_{k}")
+        own = attr is None or P.is_blender_attribute(name)
+        expected.append(f"face_map_{k}" if own else name)
         if attr is None:
             attr = me.attributes.new(f".temp_face_map_{k}", "BOOLEAN", "FACE")
         attr.data.foreach_set("value", labels == k)
     return expected
 
 
-# The add-on (addon/core/parts.py) names a converted face map after any BOOLEAN face attribute
-# true on exactly its faces, Blender's own included: a part covering every face is called
-# ".select_poly" when all faces are selected. Strict: this fails once it is fixed.
-NAMES_FROM_BLENDER_ATTRIBUTES = pytest.mark.xfail(
-    bpy.app.version >= (4, 0, 0), strict=True,
-    reason="4.x+: a part's name is taken from Blender's .select_poly (docs/reliability.md)")
+def blender_own_layers(obj):
+    """Face attributes and vertex groups the add-on wrote on ``obj`` under Blender's own names
+    (every attribute it writes is in its record)."""
+    record = json.loads(obj.get("segtransfer", "{}"))
+    written = [a for a in record.get("attributes", []) if a != P.FACE_MAP_ATTRIBUTE
+               and not re.match(r"^\.temp_face_map_\d+$", a)]
+    return ([a for a in written if P.is_blender_attribute(a)]
+            + [g.name for g in obj.vertex_groups if P.is_blender_attribute(g.name)])
 
 
 def object_entries():
-    return [pytest.param(e, marks=NAMES_FROM_BLENDER_ATTRIBUTES) if e["name"] == "labels_all_one"
-            else e for e in ENTRIES if e["blender"] == "object"]
+    return [e for e in ENTRIES if e["blender"] == "object"]
 
 
 @pytest.mark.parametrize("entry", object_entries(), ids=[e["name"] for e in ENTRIES if e["blender"] == "object"])
@@ -137,17 +142,19 @@ def test_operator_on_corpus_object(entry, monkeypatch):
         assert errors, operators.last_run["messages"]
         assert after == before
         if as_target:
-            # the world transform spreads a NaN over every axis (NaN * 0 is NaN), so Blender's
-            # message names the first axis, not the one in the data: docs/reliability.md
-            pattern = re.sub(r"\\\((-?inf|nan) in [xyz]\\\)", r"\\((-?inf|nan) in [xyz]\\)",
-                             entry["message"])
-            assert any(re.search(pattern, m) for m in errors), (pattern, errors)
+            # the vertex and the axis of the data (the world transform spread a NaN over every
+            # axis before: docs/reliability.md, fixed)
+            assert any(re.search(entry["message"], m) for m in errors), (entry["message"], errors)
         return
     assert result == {"FINISHED"} and not raised, (raised, errors)
     assert not errors, errors
     assert after["Target"] != before["Target"]  # the parts were written
     assert len(target.vertex_groups) <= len(names)
-    assert set(g.name for g in target.vertex_groups) <= set(names)
+    # a vertex group per part, named after it ("part <name>" for Blender's own names), and no
+    # face attribute or vertex group over Blender's own names (docs/reliability.md)
+    allowed = set(names) | {f"part {n}" for n in names}
+    assert set(g.name for g in target.vertex_groups) <= allowed
+    assert blender_own_layers(target) == []
 
 
 def arrays_entries():

@@ -20,7 +20,13 @@ def world_positions(obj) -> np.ndarray:
     mesh = obj.data
     co = _get(mesh.vertices, "co", len(mesh.vertices), np.float64, 3)
     m = np.array(obj.matrix_world, dtype=np.float64)
-    return co @ m[:3, :3].T + m[:3, 3]
+    with np.errstate(invalid="ignore", over="ignore"):
+        world = co @ m[:3, :3].T + m[:3, 3]
+    # a NaN or inf would spread over every axis (NaN * 0): such a vertex keeps its local
+    # coordinates, so the intake's message names the axis that is bad in the data
+    bad = ~np.isfinite(co).all(axis=1)
+    world[bad] = co[bad]
+    return world
 
 
 def polygons(mesh) -> tuple[np.ndarray, np.ndarray]:

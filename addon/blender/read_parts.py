@@ -8,6 +8,7 @@ import numpy as np
 
 from ..core import parts as P
 from . import bridge
+from .write_parts import previous_record
 
 
 @dataclass
@@ -39,8 +40,10 @@ def source_data(obj) -> P.SourceData:
     bools = {name: bridge.read_face_attribute(mesh, name)
              for name in bridge.face_attributes(mesh, "BOOLEAN")}
     mats = [slot.material.name if slot.material else None for slot in obj.material_slots]
+    recorded = previous_record(obj).get("parts")  # the names this add-on wrote here last time
     return P.SourceData(
         face_count=n,
+        recorded_parts=[str(x) for x in recorded] if isinstance(recorded, list) else None,
         face_map_names=names or None,
         face_map_index=index,
         int_attributes=ints,

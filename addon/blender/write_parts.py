@@ -51,9 +51,9 @@ def _part_material(name: str, colour) -> bpy.types.Material:
     return mat
 
 
-def _remove_previous(obj, prev: dict, names: list[str]) -> None:
+def _remove_previous(obj, prev: dict, group_names: list[str]) -> None:
     mesh = obj.data
-    for name in set(prev.get("vertex_groups", [])) | set(names):
+    for name in set(prev.get("vertex_groups", [])) | set(group_names):
         vg = obj.vertex_groups.get(name)
         if vg is not None:
             obj.vertex_groups.remove(vg)
@@ -99,8 +99,9 @@ def write_target(obj, labels, parts: P.Parts, choice: R.WriteChoice,
         border = W.border_edges(labels, bridge.corner_edges(mesh), sizes, len(mesh.edges))
     colours = W.corner_colours(labels, sizes, k) if settings.colour else None
 
+    group_names = R.vertex_group_names(names)
     prev = previous_record(obj)
-    _remove_previous(obj, prev, names)
+    _remove_previous(obj, prev, group_names)
     record: dict = {"representation": choice.representation, "parts": names,
                     "attributes": [], "vertex_groups": []}
 
@@ -111,7 +112,9 @@ def write_target(obj, labels, parts: P.Parts, choice: R.WriteChoice,
     elif rep == P.ATTRIBUTES:
         bridge.write_face_attribute(mesh, P.FACE_MAP_ATTRIBUTE, "INT", values)
         record["attributes"].append(P.FACE_MAP_ATTRIBUTE)
-        for i, name in enumerate(names):
+        # never over Blender's own attributes or the target's other ones (UV maps, ...)
+        taken = {a.name for a in mesh.attributes} - {P.FACE_MAP_ATTRIBUTE}
+        for i, name in enumerate(R.part_attribute_names(names, taken)):
             bridge.write_face_attribute(mesh, name, "BOOLEAN", labels == i)
             record["attributes"].append(name)
     elif rep in (P.INT_ATTRIBUTE, P.FACE_SETS):
@@ -135,7 +138,7 @@ def write_target(obj, labels, parts: P.Parts, choice: R.WriteChoice,
         record["materials"] = True
 
     if groups is not None:
-        for name, members in zip(names, groups):
+        for name, members in zip(group_names, groups):
             vg = obj.vertex_groups.new(name=name)
             if len(members):
                 vg.add(members.tolist(), 1.0, "REPLACE")

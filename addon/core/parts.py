@@ -36,6 +36,23 @@ FACE_MAP_ATTRIBUTE = "face_maps"  # the INT attribute Blender 4.0 converts face 
 FACE_SET_ATTRIBUTE = ".sculpt_face_set"
 _TEMP_FACE_MAP = re.compile(r"^\.temp_face_map_(\d+)$")
 
+#: Attribute names Blender itself gives meaning to (3.4 to 5.0, every domain), besides every
+#: hidden ``.``-prefixed name (``.select_poly``, ``.hide_poly``, ``.edge_verts``, ...). A part
+#: is never named after one of these when reading, and never written under one (a BOOLEAN
+#: ``sharp_face`` would change the shading, ``.select_poly`` the selection, ``position`` or
+#: ``material_index`` cannot even be replaced by a BOOLEAN).
+BLENDER_ATTRIBUTES = frozenset({
+    "position", "normal", "material_index", "sharp_face", "sharp_edge", "shade_smooth",
+    "crease", "crease_vert", "crease_edge", "bevel_weight_vert", "bevel_weight_edge",
+    "id", "radius", "velocity", "resolution", "curve_type", "cyclic", "tilt", "UVMap",
+    "sculpt_mask", FACE_MAP_ATTRIBUTE,
+})
+
+
+def is_blender_attribute(name: str) -> bool:
+    """True for a name Blender reserves (:data:`BLENDER_ATTRIBUTES`) or hides (``.`` prefix)."""
+    return name.startswith(".") or name in BLENDER_ATTRIBUTES
+
 
 class PartsError(ValueError):
     """The source has no usable parts (the message says what was looked for)."""
@@ -79,6 +96,9 @@ class SourceData:
     """
 
     face_count: int
+    #: part names this add-on wrote on the object last time (its record), by dense index: names
+    #: the converted face maps whose BOOLEAN had to be hidden as ``.temp_face_map_<k>``
+    recorded_parts: list[str] | None = None
     #: FACE_MAPS: names of obj.face_maps and the per-face index layer (-1 = none)
     face_map_names: list[str] | None = None
     face_map_index: object | None = None
@@ -135,16 +155,23 @@ def parts_from_face_maps(names: list[str], index, face_count: int) -> Parts:
     return Parts(labels, kept, FACE_MAPS, values=keys, notes=notes)
 
 
-def parts_from_converted_face_maps(index, booleans: dict[str, object], face_count: int) -> Parts:
+def parts_from_converted_face_maps(index, booleans: dict[str, object], face_count: int,
+                                   recorded: list[str] | None = None) -> Parts:
     """Blender 4.x/5.x converted face maps (or our own earlier output): the INT ``face_maps``
     attribute holds the former face-map index; the BOOLEAN attribute that is true on exactly
-    the faces of index k carries its name. A name that clashed on conversion became a hidden
-    ``.temp_face_map_<n>``; an index without a BOOLEAN gets ``face_map_<k>``."""
+    the faces of index k carries its name. Blender's own attributes (``.select_poly`` when all
+    faces are selected, ``sharp_face``, ...) never name a part. A name that clashed on
+    conversion became a hidden ``.temp_face_map_<n>``: its name is the ``recorded`` one (this
+    add-on's record of what it wrote) or ``face_map_<k>``; an index without a BOOLEAN gets
+    ``face_map_<k>``."""
     raw = _as_labels(index, face_count, f"the '{FACE_MAP_ATTRIBUTE}' attribute")
     present = sorted(int(v) for v in np.unique(raw) if v >= 0)
     names_by_key: dict[int, str] = {}
     notes: list[str] = []
     for name, values in booleans.items():
+        temp = _TEMP_FACE_MAP.match(name)
+        if is_blender_attribute(name) and not temp:
+            continue
         mask = np.asarray(values, dtype=bool).reshape(-1)
         if mask.shape[0] != face_count or not mask.any():
             continue
@@ -154,7 +181,9 @@ def parts_from_converted_face_maps(index, booleans: dict[str, object], face_coun
         key = int(keys[0])
         if key in names_by_key or not np.array_equal(mask, raw == key):
             continue
-        if _TEMP_FACE_MAP.match(name):
+        if temp and recorded and 0 <= key < len(recorded) and recorded[key]:
+            names_by_key[key] = recorded[key]
+        elif temp:
             names_by_key[key] = f"face_map_{key}"
             notes.append(f"face map {key} was renamed '{name}' by Blender (its name clashed "
                          f"with another attribute); called it 'face_map_{key}'")
@@ -227,7 +256,7 @@ def _read(data: SourceData, rep: str, int_attribute: str) -> Parts:
         if FACE_MAP_ATTRIBUTE not in data.int_attributes:
             raise PartsError(f"the mesh has no INT face attribute '{FACE_MAP_ATTRIBUTE}'")
         return parts_from_converted_face_maps(data.int_attributes[FACE_MAP_ATTRIBUTE],
-                                              data.bool_attributes, n)
+                                              data.bool_attributes, n, data.recorded_parts)
     if rep == INT_ATTRIBUTE:
         if not int_attribute:
             raise PartsError("no integer attribute chosen")

@@ -53,3 +53,22 @@ def stored_values(parts: P.Parts, labels, choice: WriteChoice):
     ok = labels >= 0
     out[ok] = lut[labels[ok]]
     return out
+
+
+def part_attribute_names(names: list[str], taken=()) -> list[str]:
+    """The BOOLEAN face attribute written for each part (ATTRIBUTES): the part's name, except
+    where that is Blender's own (``position``, ``.select_poly``, ...: parts.is_blender_attribute)
+    or already used by an attribute of the target this add-on did not write (``taken``, e.g. a
+    UV map): then the hidden ``.temp_face_map_<k>``, as Blender's own face-map conversion does
+    on a clash. The real name stays in the object's record, which reads it back."""
+    taken = set(taken)
+    return [f".temp_face_map_{k}" if P.is_blender_attribute(name) or name in taken else name
+            for k, name in enumerate(names)]
+
+
+def vertex_group_names(names: list[str]) -> list[str]:
+    """The vertex group written for each part: its name, or ``part <name>`` where the name is
+    Blender's own (a vertex group shares the attribute namespace in geometry nodes and would
+    shadow or be shadowed by ``position`` or ``.select_poly``); unique, Blender style."""
+    out = [f"part {name}" if P.is_blender_attribute(name) else name for name in names]
+    return P.unique_names(out)

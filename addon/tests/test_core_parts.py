@@ -90,3 +90,29 @@ def test_no_parts_and_no_faces_say_what_was_looked_for():
         P.read_source_parts(data(0))
     with pytest.raises(P.PartsError, match="3 entries for 6 faces"):
         P.read_source_parts(data(face_map_names=["a"], face_map_index=[0, 0, 0]), P.FACE_MAPS)
+
+
+def test_blender_own_attributes_never_name_a_part():
+    # all faces selected: Blender's .select_poly is true on exactly the faces of face map 0;
+    # sharp_face happens to match face map 1 (found by the corpus, docs/reliability.md)
+    idx = np.array([0, 0, 0, 1, 1, 1])
+    bools = {".select_poly": np.ones(6, bool), "sharp_face": idx == 1, ".hide_poly": idx == 1,
+             "body": idx == 0}
+    parts = P.parts_from_converted_face_maps(idx, bools, 6)
+    assert parts.names == ["body", "face_map_1"]
+
+
+def test_a_hidden_clashing_face_map_gets_its_recorded_name():
+    idx = np.array([0, 0, 1, 1])
+    bools = {".temp_face_map_0": idx == 0, ".temp_face_map_1": idx == 1}
+    parts = P.parts_from_converted_face_maps(idx, bools, 4, recorded=["position", ".select_poly"])
+    assert parts.names == ["position", ".select_poly"]
+    d = data(4, int_attributes={"face_maps": idx}, bool_attributes=bools, recorded_parts=["a"])
+    assert P.read_source_parts(d).names == ["a", "face_map_1"]
+
+
+@pytest.mark.parametrize("name", ["position", "material_index", "sharp_face", ".select_poly",
+                                  ".hide_poly", "face_maps", ".anything"])
+def test_is_blender_attribute(name):
+    assert P.is_blender_attribute(name)
+    assert not P.is_blender_attribute("head " + name)

@@ -71,3 +71,14 @@ def test_colours_are_distinct_stable_and_grey_for_none():
     assert corner.shape == (8, 4)
     assert tuple(corner[0]) == pytest.approx(W.part_colour(1))
     assert tuple(corner[5]) == pytest.approx(W.part_colour(-1))
+
+
+def test_parts_are_never_written_under_blender_own_or_taken_attribute_names():
+    names = ["head", "position", ".select_poly", "sharp_face", "UVMap", "material_index", "uv"]
+    assert R.part_attribute_names(names, taken={"uv"}) == [
+        "head", ".temp_face_map_1", ".temp_face_map_2", ".temp_face_map_3", ".temp_face_map_4",
+        ".temp_face_map_5", ".temp_face_map_6"]
+    groups = R.vertex_group_names(names + ["part position"])
+    assert groups == ["head", "part position", "part .select_poly", "part sharp_face",
+                      "part UVMap", "part material_index", "uv", "part position.001"]
+    assert not any(P.is_blender_attribute(g) for g in groups)

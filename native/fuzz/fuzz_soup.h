@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 
 namespace segtransfer::fuzz {
@@ -49,6 +50,47 @@ inline PolygonSoup draw_soup(FuzzedDataProvider& in, int max_vertices, int max_f
                                              : in.ConsumeIntegralInRange<int>(0, std::max(0, nv - 1)));
     }
     if (allow_bad && in.ConsumeBool() && !soup.indices.empty()) soup.indices.pop_back();
+    return soup;
+}
+
+//! A closed UV sphere (triangle fans at the poles, quads between) whose vertices sit at radii
+//! drawn from the bytes: lumpy, sometimes pinched to a point (radius 0: coincident vertices,
+//! zero-area faces) or spiked; optionally stretched along x into a limb-like shape. Well-formed
+//! topology, so the skeleton stages get past intake.
+inline PolygonSoup draw_blob(FuzzedDataProvider& in) {
+    PolygonSoup soup;
+    const int rings = in.ConsumeIntegralInRange<int>(2, 9);
+    const int segments = in.ConsumeIntegralInRange<int>(3, 12);
+    const double stretch = in.ConsumeIntegralInRange<int>(1, 8) * 0.5;
+    auto radius = [&] {
+        switch (in.ConsumeIntegralInRange<int>(0, 15)) {
+            case 0: return 0.0;
+            case 1: return in.ConsumeFloatingPointInRange<double>(0.0, 50.0);
+            default: return 1.0 + in.ConsumeIntegralInRange<int>(-4, 4) * 0.1;
+        }
+    };
+    soup.positions.emplace_back(0.0, 0.0, radius());
+    for (int i = 1; i < rings; ++i) {
+        const double t = M_PI * i / rings;
+        for (int j = 0; j < segments; ++j) {
+            const double p = 2.0 * M_PI * j / segments;
+            const double r = radius();
+            soup.positions.emplace_back(stretch * r * std::sin(t) * std::cos(p),
+                                        r * std::sin(t) * std::sin(p), r * std::cos(t));
+        }
+    }
+    soup.positions.emplace_back(0.0, 0.0, -radius());
+    const int south = static_cast<int>(soup.positions.size()) - 1;
+    auto ring = [&](int i, int j) { return 1 + (i - 1) * segments + j % segments; };
+    auto face = [&](std::initializer_list<int> corners) {
+        soup.sizes.push_back(static_cast<int>(corners.size()));
+        soup.indices.insert(soup.indices.end(), corners.begin(), corners.end());
+    };
+    for (int j = 0; j < segments; ++j) face({0, ring(1, j), ring(1, j + 1)});
+    for (int i = 1; i < rings - 1; ++i)
+        for (int j = 0; j < segments; ++j)
+            face({ring(i, j), ring(i + 1, j), ring(i + 1, j + 1), ring(i, j + 1)});
+    for (int j = 0; j < segments; ++j) face({ring(rings - 1, j), south, ring(rings - 1, j + 1)});
     return soup;
 }
 
