@@ -22,7 +22,10 @@ segtransfer_stage(align DEPS segtransfer_mesh PRIVATE_DEPS nanoflann::nanoflann 
 segtransfer_stage(analysis DEPS segtransfer_mesh PRIVATE_DEPS TBB::tbb nanoflann::nanoflann)
 segtransfer_stage(skeleton DEPS segtransfer_analysis PRIVATE_DEPS TBB::tbb nanoflann::nanoflann)
 segtransfer_stage(correspond DEPS segtransfer_skeleton)
+segtransfer_stage(proxy DEPS segtransfer_mesh PRIVATE_DEPS segtransfer_analysis segtransfer_align
+                  OpenVDB::openvdb TBB::tbb)
 segtransfer_stage(transfer DEPS segtransfer_correspond segtransfer_align segtransfer_eval
+                  segtransfer_proxy
                   PRIVATE_DEPS TBB::tbb embree Boost::graph)
 
 target_compile_definitions(segtransfer_transfer PRIVATE
@@ -30,4 +33,4 @@ target_compile_definitions(segtransfer_transfer PRIVATE
 
 # Everything, for the CLI, the Python module and the tests.
 add_library(segtransfer_all INTERFACE)
-target_link_libraries(segtransfer_all INTERFACE segtransfer_transfer)
+target_link_libraries(segtransfer_all INTERFACE segtransfer_transfer segtransfer_proxy)

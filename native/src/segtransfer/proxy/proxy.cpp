@@ -1,0 +1,477 @@
+#include "segtransfer/proxy/proxy.h"
+
+#include "segtransfer/align/nearest.h"
+#include "segtransfer/analysis/mesh_topology.h"
+#include "segtransfer/core/errors.h"
+#include "segtransfer/core/labels.h"
+#include "segtransfer/proxy/internal.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <numeric>
+#include <sstream>
+
+namespace segtransfer {
+
+int Proxy::small_piece_count() const {
+    return static_cast<int>(std::count(piece_small.begin(), piece_small.end(), 1));
+}
+
+namespace {
+
+void check_options(const ProxyOptions& o) {
+    if (o.mode != "auto" && o.mode != "volume" && o.mode != "never")
+        throw InputError("option 'proxy.mode' must be \"auto\", \"volume\" or \"never\", got \"" +
+                         o.mode + "\"");
+    if (!(o.voxel_ratio > 0.0 && o.voxel_ratio <= 0.5))
+        throw InputError("option 'proxy.voxel_ratio' must be in (0, 0.5], got " +
+                         std::to_string(o.voxel_ratio));
+    if (!(o.memory_mb > 0.0)) throw InputError("option 'proxy.memory_mb' must be positive");
+    if (!(o.min_thickness >= 0.0 && o.min_thickness <= 10.0))
+        throw InputError("option 'proxy.min_thickness' must be in [0, 10] voxels, got " +
+                         std::to_string(o.min_thickness));
+    if (!(o.small_piece_share >= 0.0 && o.small_piece_share < 1.0))
+        throw InputError("option 'proxy.small_piece_share' must be in [0, 1), got " +
+                         std::to_string(o.small_piece_share));
+    if (!(o.weld_tolerance >= 0.0 && o.weld_tolerance < 0.1))
+        throw InputError("option 'proxy.weld_tolerance' must be in [0, 0.1), got " +
+                         std::to_string(o.weld_tolerance));
+}
+
+int find_root(std::vector<int>& parent, int x) {
+    while (parent[x] != x) {
+        parent[x] = parent[parent[x]];
+        x = parent[x];
+    }
+    return x;
+}
+
+// Pieces of a triangle soup: union-find over vertices through triangles. Returns the piece of
+// every triangle (numbered from 0 in order of first appearance) and the piece count.
+std::vector<int> triangle_pieces(int vertex_count, const std::vector<std::array<int, 3>>& tris,
+                                 int& count) {
+    std::vector<int> parent(vertex_count);
+    std::iota(parent.begin(), parent.end(), 0);
+    for (const auto& t : tris) {
+        const int a = find_root(parent, t[0]);
+        for (int k = 1; k < 3; ++k) {
+            const int b = find_root(parent, t[k]);
+            if (a != b) parent[b] = a;
+        }
+    }
+    std::vector<int> id(vertex_count, -1), piece(tris.size());
+    count = 0;
+    for (size_t i = 0; i < tris.size(); ++i) {
+        const int r = find_root(parent, tris[i][0]);
+        if (id[r] < 0) id[r] = count++;
+        piece[i] = id[r];
+    }
+    return piece;
+}
+
+// Welding: vertices whose positions round to the same cell are one. Returns the welded index of
+// every input vertex; `welded` receives the positions (first of each cell).
+std::vector<int> weld_vertices(const Mesh& mesh, double cell, std::vector<Vec3>& welded) {
+    const int n = mesh.vertex_count();
+    std::vector<int> map(n);
+    welded.clear();
+    if (!(cell > 0.0)) {  // no welding: every vertex is its own
+        std::iota(map.begin(), map.end(), 0);
+        welded = mesh.positions;
+        return map;
+    }
+    using Key = std::array<long long, 3>;
+    std::vector<std::pair<Key, int>> keys(n);
+    for (int v = 0; v < n; ++v) {
+        const Vec3& p = mesh.positions[v];
+        keys[v] = {Key{std::llround(p.x() / cell), std::llround(p.y() / cell),
+                       std::llround(p.z() / cell)},
+                   v};
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<int> first(n);  // welded index -> a representative input vertex
+    for (int i = 0; i < n; ++i) {
+        if (i == 0 || keys[i].first != keys[i - 1].first) {
+            first[welded.size()] = keys[i].second;
+            welded.push_back(mesh.positions[keys[i].second]);
+        }
+        map[keys[i].second] = static_cast<int>(welded.size()) - 1;
+    }
+    return map;
+}
+
+// Edge-based defects of a triangle set: edges in one triangle, edges in three or more, and
+// vertices whose triangles form several fans (bowties).
+struct EdgeDefects {
+    int boundary_edges = 0;
+    int nonmanifold_edges = 0;
+    int nonmanifold_vertices = 0;
+};
+
+EdgeDefects edge_defects(const Mesh& mesh) {
+    EdgeDefects d;
+    const MeshTopology topo = build_topology(mesh);
+    d.boundary_edges = topo.boundary_edge_count;
+    d.nonmanifold_edges = topo.nonmanifold_edge_count;
+    // Fans: triangles around v joined across manifold edges that contain v.
+    std::vector<int> parent;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        const int begin = topo.vertex_triangle_start[v], end = topo.vertex_triangle_start[v + 1];
+        if (end - begin < 2) continue;
+        parent.resize(end - begin);
+        std::iota(parent.begin(), parent.end(), 0);
+        for (int i = begin; i < end; ++i) {
+            const int t = topo.vertex_triangles[i];
+            for (int e = 0; e < 3; ++e) {
+                const int u = topo.triangle_neighbors[t][e];
+                if (u < 0) continue;
+                const auto& f = mesh.triangles[t];
+                if (f[e] != v && f[(e + 1) % 3] != v) continue;  // edge does not touch v
+                const auto it = std::find(topo.vertex_triangles.begin() + begin,
+                                          topo.vertex_triangles.begin() + end, u);
+                if (it == topo.vertex_triangles.begin() + end) continue;
+                const int a = find_root(parent, i - begin);
+                const int b = find_root(parent, static_cast<int>(it - topo.vertex_triangles.begin()) - begin);
+                if (a != b) parent[b] = a;
+            }
+        }
+        int fans = 0;
+        for (int i = 0; i < end - begin; ++i) fans += find_root(parent, i) == i ? 1 : 0;
+        if (fans > 1) ++d.nonmanifold_vertices;
+    }
+    return d;
+}
+
+std::string describe_defects(int pieces, const EdgeDefects& d, int welded) {
+    std::ostringstream s;
+    std::string sep;
+    if (pieces > 1) { s << pieces << " pieces"; sep = ", "; }
+    if (d.boundary_edges > 0) { s << sep << d.boundary_edges << " open boundary edges"; sep = ", "; }
+    if (d.nonmanifold_edges > 0) { s << sep << d.nonmanifold_edges << " non-manifold edges"; sep = ", "; }
+    if (d.nonmanifold_vertices > 0) { s << sep << d.nonmanifold_vertices << " non-manifold vertices"; sep = ", "; }
+    if (welded > 0) { s << sep << welded << " duplicated vertices"; sep = ", "; }
+    return s.str();
+}
+
+// Fans closing the boundary loops of `tris` (directed boundary edges a->b get triangles b, a, c
+// with c the centroid of the loop). Non-manifold boundary vertices may split a loop into
+// chains; a chain is fanned the same way. Returns the number of loops closed.
+int close_holes(std::vector<Vec3>& positions, std::vector<std::array<int, 3>>& tris) {
+    std::vector<std::pair<uint64_t, int>> undirected;  // (edge key, direction sign) per corner
+    undirected.reserve(3 * tris.size());
+    for (const auto& t : tris)
+        for (int k = 0; k < 3; ++k) {
+            const int a = t[k], b = t[(k + 1) % 3];
+            const uint64_t key = static_cast<uint64_t>(std::min(a, b)) << 32 | static_cast<uint32_t>(std::max(a, b));
+            undirected.emplace_back(key, a < b ? 1 : 0);
+        }
+    std::sort(undirected.begin(), undirected.end());
+    std::multimap<int, int> from;  // start vertex -> end vertex of each boundary half-edge
+    for (size_t i = 0; i < undirected.size();) {
+        size_t j = i;
+        while (j < undirected.size() && undirected[j].first == undirected[i].first) ++j;
+        if (j - i == 1) {
+            const int lo = static_cast<int>(undirected[i].first >> 32);
+            const int hi = static_cast<int>(undirected[i].first & 0xffffffffu);
+            if (undirected[i].second) from.emplace(lo, hi); else from.emplace(hi, lo);
+        }
+        i = j;
+    }
+    int loops = 0;
+    const size_t bound = from.size() + 1;
+    while (!from.empty()) {
+        auto it = from.begin();
+        std::vector<std::pair<int, int>> chain{{it->first, it->second}};
+        const int start = it->first;
+        from.erase(it);
+        for (size_t step = 0; step < bound && chain.back().second != start; ++step) {
+            auto next = from.find(chain.back().second);
+            if (next == from.end()) break;  // an open chain (non-manifold boundary)
+            chain.emplace_back(next->first, next->second);
+            from.erase(next);
+        }
+        Vec3 c = Vec3::Zero();
+        for (const auto& e : chain) c += positions[e.first];
+        c /= static_cast<double>(chain.size());
+        const int ci = static_cast<int>(positions.size());
+        positions.push_back(c);
+        for (const auto& e : chain) tris.push_back({e.second, e.first, ci});
+        ++loops;
+    }
+    return loops;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Nearest labelled triangle of `mesh` for each query point (labels < 0 are left out); -1 when
+// the mesh has no labelled triangle.
+std::vector<int> nearest_labels(const Mesh& mesh, const std::vector<int>& labels,
+                                const std::vector<Vec3>& queries) {
+    std::vector<int> out(queries.size(), kUnassigned);
+    if (std::none_of(labels.begin(), labels.end(), [](int v) { return v >= 0; })) return out;
+    AlignOptions light;  // only the closest-point structure is used: keep the sampling minimal
+    light.samples = 16;
+    light.coarse_samples = 4;
+    const NearestSource index(mesh, labels, light);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, queries.size(), 512),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i < r.end(); ++i)
+                              out[i] = labels[index.closest_labelled_triangle(queries[i])];
+                      });
+    return out;
+}
+
+std::vector<Vec3> centroids(const Mesh& mesh, const std::vector<int>& triangles) {
+    std::vector<Vec3> out(triangles.size());
+    for (size_t i = 0; i < triangles.size(); ++i) out[i] = triangle_centroid(mesh, triangles[i]);
+    return out;
+}
+
+void check_labels_size(const std::vector<int>& labels, int triangles, const char* what) {
+    if (static_cast<int>(labels.size()) != triangles)
+        throw InputError(std::string(what) + ": " + std::to_string(labels.size()) +
+                         " labels for " + std::to_string(triangles) + " triangles");
+}
+
+}  // namespace
+
+Proxy find_pieces(const Mesh& input, const ProxyOptions& options) {
+    check_options(options);
+    if (input.triangles.empty()) throw InputError("the mesh has no triangles to make a proxy of");
+    Proxy proxy;
+    std::vector<Vec3> welded;
+    const std::vector<int> weld =
+        weld_vertices(input, options.weld_tolerance * bounding_box_diagonal(input), welded);
+    proxy.welded_vertices = input.vertex_count() - static_cast<int>(welded.size());
+    std::vector<std::array<int, 3>> tris(input.triangles.size());
+    for (size_t t = 0; t < tris.size(); ++t)
+        for (int k = 0; k < 3; ++k) tris[t][k] = weld[input.triangles[t][k]];
+    int count = 0;
+    proxy.input_piece = triangle_pieces(static_cast<int>(welded.size()), tris, count);
+    proxy.piece_area.assign(count, 0.0);
+    double total = 0.0;
+    for (int t = 0; t < input.triangle_count(); ++t) {
+        const double a = triangle_area(input, t);
+        proxy.piece_area[proxy.input_piece[t]] += a;
+        total += a;
+    }
+    const int largest = static_cast<int>(
+        std::max_element(proxy.piece_area.begin(), proxy.piece_area.end()) - proxy.piece_area.begin());
+    proxy.piece_small.assign(count, 0);
+    for (int p = 0; p < count; ++p)
+        proxy.piece_small[p] =
+            p != largest && proxy.piece_area[p] < options.small_piece_share * total ? 1 : 0;
+    return proxy;
+}
+
+Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress& progress,
+                 Report& report) {
+    const auto start = std::chrono::steady_clock::now();
+    progress.check();
+    Proxy proxy = find_pieces(input, options);
+    int raw_pieces = 0;
+    triangle_pieces(input.vertex_count(), input.triangles, raw_pieces);
+    const EdgeDefects raw = edge_defects(input);
+    const bool clean = raw_pieces == 1 && raw.boundary_edges == 0 && raw.nonmanifold_edges == 0 &&
+                       raw.nonmanifold_vertices == 0;
+    const std::string found = describe_defects(raw_pieces, raw, proxy.welded_vertices);
+
+    auto finish = [&]() -> Proxy {
+        nlohmann::json j = {{"used", proxy.used}, {"path", proxy.path}, {"reason", proxy.reason},
+                            {"input_triangles", input.triangle_count()},
+                            {"pieces", proxy.piece_area.size()},
+                            {"small_pieces", proxy.small_piece_count()},
+                            {"welded_vertices", proxy.welded_vertices}};
+        if (proxy.used) j["triangles"] = proxy.mesh.triangle_count();
+        if (proxy.path == "volume") {
+            j["voxel_size"] = proxy.voxel_size;
+            j["memory_capped"] = proxy.memory_capped;
+            j["grid_mb"] = proxy.grid_mb;
+            j["holes_closed"] = proxy.holes_closed;
+            j["pieces_dropped"] = proxy.pieces_dropped;
+        }
+        report.data()["proxy"] = j;
+        report.add_seconds("proxy", seconds_since(start));
+        return std::move(proxy);
+    };
+
+    if (options.mode == "never") {
+        proxy.reason = "proxy.mode is \"never\"" + (clean ? std::string() : " (the input has " + found + ")");
+        return finish();
+    }
+    if (clean && options.mode == "auto") {
+        proxy.reason = "the input is one closed manifold piece";
+        return finish();
+    }
+
+    // The kept pieces, welded, without the triangles welding collapsed.
+    std::vector<Vec3> welded;
+    const std::vector<int> weld =
+        weld_vertices(input, options.weld_tolerance * bounding_box_diagonal(input), welded);
+    Mesh body;
+    std::vector<int> remap(welded.size(), -1);
+    for (int t = 0; t < input.triangle_count(); ++t) {
+        if (proxy.piece_small[proxy.input_piece[t]]) continue;
+        std::array<int, 3> f{};
+        for (int k = 0; k < 3; ++k) f[k] = weld[input.triangles[t][k]];
+        if (f[0] == f[1] || f[1] == f[2] || f[2] == f[0]) continue;
+        for (int& v : f) {
+            if (remap[v] < 0) {
+                remap[v] = body.vertex_count();
+                body.positions.push_back(welded[v]);
+            }
+            v = remap[v];
+        }
+        body.triangles.push_back(f);
+        proxy.proxy_from_input.push_back(t);
+    }
+    progress.check();
+    const std::string small =
+        proxy.small_piece_count() > 0
+            ? std::to_string(proxy.small_piece_count()) + " small pieces left out"
+            : std::string();
+
+    int body_pieces = 0;
+    triangle_pieces(body.vertex_count(), body.triangles, body_pieces);
+    const EdgeDefects welded_defects = edge_defects(body);
+    const bool welded_clean = body_pieces == 1 && welded_defects.boundary_edges == 0 &&
+                              welded_defects.nonmanifold_edges == 0 &&
+                              welded_defects.nonmanifold_vertices == 0;
+    if (welded_clean && options.mode == "auto") {
+        proxy.used = true;
+        proxy.path = "welded";
+        proxy.reason = "the input has " + found + "; welded" + (small.empty() ? "" : " with " + small) +
+                       " it is one closed manifold piece";
+        body.triangle_polygon.resize(body.triangles.size());
+        std::iota(body.triangle_polygon.begin(), body.triangle_polygon.end(), 0);
+        body.polygon_count = body.triangle_count();
+        body.stats.components = 1;
+        body.stats.closed = true;
+        body.stats.manifold = true;
+        proxy.mesh = std::move(body);
+        return finish();
+    }
+
+    // The volume: holes closed by fans first, so the flood fill that signs the distance cannot
+    // leak through a neckline into the inside.
+    proxy.proxy_from_input.clear();
+    std::vector<Vec3> positions = std::move(body.positions);
+    std::vector<std::array<int, 3>> tris = std::move(body.triangles);
+    proxy.holes_closed = close_holes(positions, tris);
+    progress.report(0.3, "proxy volume");
+    proxy_detail::VolumeResult v = proxy_detail::build_volume(positions, tris, options, progress);
+    proxy.used = true;
+    proxy.path = "volume";
+    std::ostringstream why;
+    if (options.mode == "volume")
+        why << "proxy.mode is \"volume\"" << (clean ? "" : " (the input has " + found + ")");
+    else
+        why << "the input has " << found << "; welded" << (small.empty() ? "" : " with " + small)
+            << " it is still not one closed manifold piece ("
+            << describe_defects(body_pieces, welded_defects, 0) << ")";
+    why << "; a volume proxy at voxel " << v.voxel_size
+        << (v.memory_capped ? " (enlarged to fit proxy.memory_mb)" : "");
+    proxy.reason = why.str();
+    proxy.voxel_size = v.voxel_size;
+    proxy.memory_capped = v.memory_capped;
+    proxy.grid_mb = v.grid_mb;
+    proxy.pieces_dropped = v.pieces_dropped;
+    proxy.mesh = std::move(v.mesh);
+    report.warn("proxy_volume",
+                "the analysis runs on a voxel proxy of the mesh (voxel " + std::to_string(v.voxel_size) +
+                    "): " + proxy.reason);
+    if (v.pieces_dropped > 0)
+        report.warn("proxy_pieces_dropped",
+                    std::to_string(v.pieces_dropped) +
+                        " separate pieces of the volume proxy were left out; their faces take "
+                        "the part of the nearest proxy surface");
+    if (!v.closed_manifold)
+        report.warn("proxy_not_manifold",
+                    "the volume proxy still has open or non-manifold edges after " +
+                        std::to_string(v.attempts) + " conversions");
+    return finish();
+}
+
+std::vector<int> proxy_labels_from_input(const Proxy& proxy, const Mesh& input,
+                                         const std::vector<int>& input_triangle_labels) {
+    check_labels_size(input_triangle_labels, input.triangle_count(), "input labels");
+    if (!proxy.used) return input_triangle_labels;
+    const int n = proxy.mesh.triangle_count();
+    std::vector<int> out(n, kUnassigned);
+    if (!proxy.proxy_from_input.empty()) {
+        for (int t = 0; t < n; ++t) out[t] = input_triangle_labels[proxy.proxy_from_input[t]];
+        return out;
+    }
+    // Only the body's labels reach the proxy (a small piece is not part of it); if only small
+    // pieces are labelled, they are all there is.
+    std::vector<int> body = input_triangle_labels;
+    for (int t = 0; t < input.triangle_count(); ++t)
+        if (proxy.piece_small[proxy.input_piece[t]]) body[t] = kUnassigned;
+    if (std::none_of(body.begin(), body.end(), [](int v) { return v >= 0; })) body = input_triangle_labels;
+    std::vector<int> all(n);
+    std::iota(all.begin(), all.end(), 0);
+    return nearest_labels(input, body, centroids(proxy.mesh, all));
+}
+
+void relabel_small_pieces(const Proxy& proxy, const Mesh& input,
+                          std::vector<int>& labels) {
+    check_labels_size(labels, input.triangle_count(), "input labels");
+    if (proxy.small_piece_count() == 0) return;
+    std::vector<int> body = labels, small;
+    for (int t = 0; t < input.triangle_count(); ++t)
+        if (proxy.piece_small[proxy.input_piece[t]]) {
+            body[t] = kUnassigned;
+            small.push_back(t);
+        }
+    const std::vector<int> nearest = nearest_labels(input, body, centroids(input, small));
+    // One part per piece: the one most of its area is nearest to.
+    std::map<int, std::map<int, double>> votes;
+    for (size_t i = 0; i < small.size(); ++i)
+        if (nearest[i] >= 0) votes[proxy.input_piece[small[i]]][nearest[i]] += triangle_area(input, small[i]);
+    for (int t : small) {
+        const auto it = votes.find(proxy.input_piece[t]);
+        if (it == votes.end()) continue;  // nothing labelled on the body: keep what it had
+        int best = kUnassigned;
+        double best_area = -1.0;
+        for (const auto& [label, area] : it->second)
+            if (area > best_area) best = label, best_area = area;
+        labels[t] = best;
+    }
+}
+
+std::vector<int> input_labels_from_proxy(const Proxy& proxy, const Mesh& input,
+                                         const std::vector<int>& proxy_triangle_labels) {
+    if (!proxy.used) {
+        check_labels_size(proxy_triangle_labels, input.triangle_count(), "proxy labels");
+        return proxy_triangle_labels;
+    }
+    check_labels_size(proxy_triangle_labels, proxy.mesh.triangle_count(), "proxy labels");
+    std::vector<int> out(input.triangle_count(), kUnassigned);
+    std::vector<char> done(input.triangle_count(), 0);
+    if (!proxy.proxy_from_input.empty()) {
+        for (size_t p = 0; p < proxy.proxy_from_input.size(); ++p) {
+            out[proxy.proxy_from_input[p]] = proxy_triangle_labels[p];
+            done[proxy.proxy_from_input[p]] = 1;
+        }
+    }
+    std::vector<int> body;  // body triangles not copied: nearest proxy surface
+    for (int t = 0; t < input.triangle_count(); ++t)
+        if (!done[t] && !proxy.piece_small[proxy.input_piece[t]]) body.push_back(t);
+    if (!body.empty()) {
+        const std::vector<int> nearest =
+            nearest_labels(proxy.mesh, proxy_triangle_labels, centroids(input, body));
+        for (size_t i = 0; i < body.size(); ++i) out[body[i]] = nearest[i];
+    }
+    relabel_small_pieces(proxy, input, out);
+    return out;
+}
+
+}  // namespace segtransfer

@@ -1,0 +1,91 @@
+#pragma once
+//! \file proxy.h
+//! The watertight proxy (DESIGN.md, "Inputs that are not benchmark meshes"): the analysis,
+//! skeleton and correspondence assume one closed manifold piece; an input that is not (open
+//! boundaries, several pieces, non-manifold edges or vertices, seams of duplicated vertices)
+//! gets a stand-in that is, and labels move between the two by nearest surface point.
+//!
+//! Three paths, chosen per input and named in the report:
+//! - "input":  the input is one closed manifold piece; no proxy.
+//! - "welded": welding duplicated positions and leaving out the small pieces gives one closed
+//!             manifold piece; that welded mesh is the proxy (exact, triangle for triangle).
+//! - "volume": otherwise OpenVDB turns the kept pieces (their holes closed by fans) into a
+//!             signed distance grid, every wall at least `min_thickness` thick, and back into a
+//!             mesh; the largest piece of that mesh is the proxy.
+
+#include "segtransfer/core/mesh.h"
+#include "segtransfer/core/progress.h"
+#include "segtransfer/core/report.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace segtransfer {
+
+struct ProxyOptions {
+    std::string mode = "auto";  //!< "auto": a proxy only for input that is not one closed manifold piece; "volume": always the OpenVDB proxy (tests, benchmarks); "never": always the input as it is
+    double voxel_ratio = 0.005;  //!< voxel edge / bounding-box diagonal of the kept pieces (1/200), before the memory cap
+    double memory_mb = 256.0;    //!< budget of the distance grid in MiB (its leaves and their parents, what grows with the resolution; OpenVDB's fixed ~2 MiB tree top and its temporaries during the conversion come on top); the voxel grows until the grid fits, InputError if it cannot
+    double min_thickness = 1.5;  //!< thinnest wall of the volume proxy, in voxels: an open sheet becomes a shell this thick; every surface moves outward by half of it
+    double small_piece_share = 0.02;  //!< a piece (connected after welding) with less than this share of the total area is left out of the proxy and takes the part of the nearest labelled body surface (eyes, teeth, buttons); the largest piece is always kept
+    double weld_tolerance = 1e-7;  //!< vertices whose positions round to the same cell of this size x bounding-box diagonal are one vertex (the seams of exported meshes)
+};
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProxyOptions, mode, voxel_ratio, memory_mb,
+                                                min_thickness, small_piece_share, weld_tolerance)
+
+//! A proxy and what is needed to move labels between it and the input it was made from.
+struct Proxy {
+    bool used = false;          //!< false: work on the input itself (path "input"); `mesh` is empty
+    std::string path = "input";  //!< "input", "welded" or "volume" (see the file comment)
+    std::string reason;         //!< why this path, a sentence naming what was found
+    Mesh mesh;                  //!< the proxy: one closed manifold piece (when used)
+
+    std::vector<int> input_piece;  //!< per input triangle: its piece (connected after welding)
+    std::vector<char> piece_small;  //!< per piece: 1 = left out of the proxy (small piece)
+    std::vector<double> piece_area;  //!< per piece: surface area
+    std::vector<int> proxy_from_input;  //!< "welded" only: per proxy triangle, the input triangle it is
+    int welded_vertices = 0;    //!< input vertices merged into another by welding
+    int holes_closed = 0;       //!< "volume": boundary loops closed by fans before the conversion
+    double voxel_size = 0.0;    //!< "volume": voxel edge used, in input units
+    bool memory_capped = false;  //!< "volume": the voxel was enlarged to fit `memory_mb`
+    double grid_mb = 0.0;       //!< "volume": memory of the distance grid, MiB
+    int pieces_dropped = 0;     //!< "volume": further pieces of the extracted surface left out
+
+    //! Number of pieces that are small (left out, relabelled from the body).
+    int small_piece_count() const;
+};
+
+//! Decides the path and builds the proxy. Report: data "proxy" (path, reason, sizes, voxel),
+//! seconds "proxy", warning `proxy_volume` when the volume path approximates the surface,
+//! `proxy_pieces_dropped` when the extracted surface had several pieces and
+//! `proxy_not_manifold` if it could not be made closed and manifold. Throws InputError for bad
+//! options, a mesh without triangles or a memory budget too small for any voxel;
+//! CancelledError when cancelled.
+Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress& progress,
+                 Report& report);
+
+//! The pieces of the input after welding and which of them are small, without deciding or
+//! building anything (`used` false, path "input"). For methods that label the input itself and
+//! only need relabel_small_pieces(). Throws InputError for bad options or no triangles.
+Proxy find_pieces(const Mesh& input, const ProxyOptions& options);
+
+//! Per-proxy-triangle labels from per-input-triangle ones: each proxy triangle takes the label
+//! of the nearest labelled input triangle of a kept piece (exact copies on the welded path).
+//! Without a proxy the labels come back unchanged.
+std::vector<int> proxy_labels_from_input(const Proxy& proxy, const Mesh& input,
+                                         const std::vector<int>& input_triangle_labels);
+
+//! Per-input-triangle labels from per-proxy-triangle ones: a triangle of a kept piece takes
+//! the label of the nearest labelled proxy triangle (exact copies on the welded path); every
+//! small piece takes, as a whole, the part that most of its area is nearest to on the body.
+std::vector<int> input_labels_from_proxy(const Proxy& proxy, const Mesh& input,
+                                         const std::vector<int>& proxy_triangle_labels);
+
+//! Gives every small piece of `proxy` the part of the nearest labelled body surface of the
+//! input (area-weighted vote of its triangles), in place; the body keeps its labels. Used where
+//! a method labels the input itself (the `nearest` method). No-op without small pieces.
+void relabel_small_pieces(const Proxy& proxy, const Mesh& input, std::vector<int>& input_triangle_labels);
+
+}  // namespace segtransfer

@@ -1,0 +1,336 @@
+// The watertight proxy: which path, that the proxy is one closed manifold piece, the labels'
+// round trip, small pieces, the memory cap.
+
+#include "analysis/test_shapes.h"
+#include "fixtures/defects.h"
+#include "fixtures/shapes.h"
+
+#include "segtransfer/analysis/mesh_topology.h"
+#include "segtransfer/core/errors.h"
+#include "segtransfer/core/options.h"
+#include "segtransfer/eval/metrics.h"
+#include "segtransfer/mesh/intake.h"
+#include "segtransfer/proxy/proxy.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace segtransfer {
+namespace {
+
+using fixtures::DefectKind;
+
+// One piece, no open or non-manifold edge.
+void expect_closed_manifold_piece(const Mesh& m) {
+    ASSERT_GT(m.triangle_count(), 0);
+    const MeshTopology topo = build_topology(m);
+    EXPECT_EQ(topo.boundary_edge_count, 0);
+    EXPECT_EQ(topo.nonmanifold_edge_count, 0);
+    int used_components = 0;
+    std::vector<char> seen(topo.component_count, 0);
+    for (const auto& f : m.triangles)
+        if (!seen[topo.vertex_component[f[0]]]) {
+            seen[topo.vertex_component[f[0]]] = 1;
+            ++used_components;
+        }
+    EXPECT_EQ(used_components, 1);
+}
+
+double total_area(const Mesh& m) {
+    double a = 0;
+    for (int t = 0; t < m.triangle_count(); ++t) a += triangle_area(m, t);
+    return a;
+}
+
+// Area-weighted share of triangles where the labels agree.
+double agreement(const Mesh& m, const std::vector<int>& a, const std::vector<int>& b) {
+    double same = 0, all = 0;
+    for (int t = 0; t < m.triangle_count(); ++t) {
+        const double w = triangle_area(m, t);
+        all += w;
+        if (a[t] == b[t]) same += w;
+    }
+    return same / all;
+}
+
+Mesh intake(const PolygonSoup& soup) {
+    IntakeOptions o;
+    o.allow_non_manifold = true;
+    Report r;
+    return intake_polygons(soup, o, r);
+}
+
+struct Labelled {
+    Mesh mesh;
+    std::vector<int> tri;  // ground truth per triangle
+    std::vector<std::string> names;
+};
+
+Labelled biped(int faces = 4000) {
+    fixtures::ShapeParams p;
+    p.target_faces = faces;
+    const fixtures::Shape s = fixtures::make_shape(p);
+    Labelled out;
+    out.mesh = fixtures::to_mesh(s);
+    out.tri = triangle_labels_from_polygons(out.mesh, s.labels.ids);
+    out.names = s.labels.names;
+    return out;
+}
+
+Labelled defective(const Labelled& clean, DefectKind kind, fixtures::DefectOptions o = {}) {
+    const fixtures::DefectiveMesh d = fixtures::make_defective(clean.mesh, clean.tri, kind, o);
+    Labelled out;
+    out.mesh = intake(d.soup);
+    out.tri = triangle_labels_from_polygons(out.mesh, d.labels);
+    out.names = clean.names;
+    return out;
+}
+
+int label_of(const std::vector<std::string>& names, const std::string& name) {
+    for (size_t i = 0; i < names.size(); ++i)
+        if (names[i] == name) return static_cast<int>(i);
+    return -1;
+}
+
+TEST(Proxy, ClosedSphereNeedsNoProxy) {
+    const Mesh sphere = test::sphere(1.0, 32);
+    Report report;
+    const Proxy p = make_proxy(sphere, {}, Progress(), report);
+    EXPECT_FALSE(p.used);
+    EXPECT_EQ(p.path, "input");
+    EXPECT_NE(p.reason.find("one closed manifold piece"), std::string::npos) << p.reason;
+    EXPECT_EQ(report.data()["proxy"]["path"], "input");
+    EXPECT_TRUE(p.mesh.triangles.empty());
+    // Labels pass through unchanged.
+    std::vector<int> labels(sphere.triangle_count(), 1);
+    EXPECT_EQ(proxy_labels_from_input(p, sphere, labels), labels);
+}
+
+TEST(Proxy, CapsuleWithHoleGetsClosedVolumeProxy) {
+    const Mesh capsule = test::capsule(0.3, 0.7, 32);
+    Mesh open = capsule;
+    open.triangles.clear();
+    for (const auto& f : capsule.triangles) {
+        const Vec3 c = (capsule.positions[f[0]] + capsule.positions[f[1]] + capsule.positions[f[2]]) / 3;
+        if (c.z() < 0.85) open.triangles.push_back(f);  // the top cap is cut off
+    }
+    open.triangle_polygon.assign(open.triangles.size(), 0);
+    for (size_t t = 0; t < open.triangles.size(); ++t) open.triangle_polygon[t] = static_cast<int>(t);
+    open.polygon_count = open.triangle_count();
+    Report report;
+    const Proxy p = make_proxy(open, {}, Progress(), report);
+    EXPECT_TRUE(p.used);
+    EXPECT_EQ(p.path, "volume");
+    EXPECT_NE(p.reason.find("open boundary edges"), std::string::npos) << p.reason;
+    EXPECT_EQ(p.holes_closed, 1);
+    EXPECT_TRUE(report.has("proxy_volume"));
+    expect_closed_manifold_piece(p.mesh);
+    // A solid capsule, not a thin shell of the open one: its area is the capsule's.
+    EXPECT_NEAR(total_area(p.mesh), total_area(capsule), 0.06 * total_area(capsule));
+}
+
+TEST(Proxy, TwoOverlappingPiecesBecomeOne) {
+    const Mesh body = test::sphere(0.5, 32);
+    const Mesh arm = test::transformed(test::capsule(0.15, 0.4, 24),
+                                       Eigen::Matrix3d::Identity(), Vec3(0, 0, 0.8), 1.0);
+    const Mesh both = test::joined(body, arm);
+    Report report;
+    const Proxy p = make_proxy(both, {}, Progress(), report);
+    EXPECT_EQ(p.path, "volume");
+    EXPECT_NE(p.reason.find("2 pieces"), std::string::npos) << p.reason;
+    EXPECT_EQ(p.small_piece_count(), 0);
+    EXPECT_EQ(p.pieces_dropped, 0);
+    expect_closed_manifold_piece(p.mesh);
+}
+
+TEST(Proxy, FarApartPiecesKeepTheLargest) {
+    const Mesh a = test::sphere(0.5, 32);
+    const Mesh b = test::transformed(test::sphere(0.4, 32), Eigen::Matrix3d::Identity(),
+                                     Vec3(3, 0, 0), 1.0);
+    const Mesh both = test::joined(a, b);
+    Report report;
+    const Proxy p = make_proxy(both, {}, Progress(), report);
+    EXPECT_EQ(p.path, "volume");
+    EXPECT_EQ(p.pieces_dropped, 1);
+    EXPECT_TRUE(report.has("proxy_pieces_dropped"));
+    expect_closed_manifold_piece(p.mesh);
+    // Labels of the dropped piece still come back (from the nearest proxy surface).
+    std::vector<int> labels(both.triangle_count(), 0);
+    for (int t = a.triangle_count(); t < both.triangle_count(); ++t) labels[t] = 1;
+    const auto back = input_labels_from_proxy(p, both, proxy_labels_from_input(p, both, labels));
+    for (int v : back) EXPECT_GE(v, 0);
+}
+
+TEST(Proxy, QuadMeshWithSplitSeamsIsWelded) {
+    const Labelled clean = biped(3000);
+    fixtures::DefectOptions o;
+    o.seam_planes = 3;
+    const Labelled seams = defective(defective(clean, DefectKind::Seams, o), DefectKind::Quads);
+    EXPECT_FALSE(seams.mesh.stats.is_triangle_input);
+    EXPECT_GT(seams.mesh.stats.components, 1);
+    Report report;
+    const Proxy p = make_proxy(seams.mesh, {}, Progress(), report);
+    EXPECT_EQ(p.path, "welded");
+    EXPECT_GT(p.welded_vertices, 0);
+    EXPECT_NE(p.reason.find("duplicated vertices"), std::string::npos) << p.reason;
+    expect_closed_manifold_piece(p.mesh);
+    EXPECT_FALSE(report.has("proxy_volume"));
+    // The welded proxy is the input triangle for triangle: labels round-trip exactly.
+    const auto back = input_labels_from_proxy(p, seams.mesh, proxy_labels_from_input(p, seams.mesh, seams.tri));
+    EXPECT_EQ(back, seams.tri);
+
+    // Forced through the volume, the same input gives a closed piece too.
+    ProxyOptions volume;
+    volume.mode = "volume";
+    Report r2;
+    const Proxy v = make_proxy(seams.mesh, volume, Progress(), r2);
+    EXPECT_EQ(v.path, "volume");
+    expect_closed_manifold_piece(v.mesh);
+}
+
+TEST(Proxy, LabelsRoundTripThroughTheVolume) {
+    const Labelled clean = biped(4000);
+    ProxyOptions volume;
+    volume.mode = "volume";
+    Report report;
+    const Proxy p = make_proxy(clean.mesh, volume, Progress(), report);
+    ASSERT_EQ(p.path, "volume");
+    expect_closed_manifold_piece(p.mesh);
+    const auto on_proxy = proxy_labels_from_input(p, clean.mesh, clean.tri);
+    ASSERT_EQ(static_cast<int>(on_proxy.size()), p.mesh.triangle_count());
+    const auto back = input_labels_from_proxy(p, clean.mesh, on_proxy);
+    EXPECT_GE(agreement(clean.mesh, back, clean.tri), 0.98);
+}
+
+TEST(Proxy, EveryDefectKindGetsAClosedProxyAndRoundTrips) {
+    const Labelled clean = biped(3000);
+    const std::map<DefectKind, std::string> expected_path = {
+        {DefectKind::Quads, "input"},  {DefectKind::Density, "input"},
+        {DefectKind::Seams, "welded"}, {DefectKind::Pieces, "welded"},
+        {DefectKind::Hole, "volume"},  {DefectKind::NonManifold, "volume"},
+        {DefectKind::All, "volume"}};
+    for (DefectKind kind : fixtures::defect_kinds()) {
+        SCOPED_TRACE(fixtures::defect_name(kind));
+        const Labelled d = defective(clean, kind);
+        Report report;
+        const Proxy p = make_proxy(d.mesh, {}, Progress(), report);
+        EXPECT_EQ(p.path, expected_path.at(kind)) << p.reason;
+        EXPECT_EQ(report.data()["proxy"]["path"], p.path);
+        if (p.used) expect_closed_manifold_piece(p.mesh);
+        const auto back = input_labels_from_proxy(p, d.mesh, proxy_labels_from_input(p, d.mesh, d.tri));
+        EXPECT_GE(agreement(d.mesh, back, d.tri), 0.98);
+    }
+}
+
+TEST(Proxy, SmallEyesTakeTheBodyLabelAroundThem) {
+    const Labelled clean = biped(3000);
+    const int head = label_of(clean.names, "head");
+    ASSERT_GE(head, 0);
+    fixtures::DefectOptions o;
+    o.piece_label = head;
+    o.buttons = 0;
+    const fixtures::DefectiveMesh d = fixtures::make_defective(clean.mesh, clean.tri, DefectKind::Pieces, o);
+    ASSERT_GT(d.eye_polygons, 0);
+    const Mesh mesh = intake(d.soup);
+    // The eyes come unlabelled (or wrongly labelled): the proxy path must give them the head.
+    std::vector<int> polygon_labels = d.labels;
+    const int first_eye = static_cast<int>(polygon_labels.size()) - d.eye_polygons;
+    for (size_t i = first_eye; i < polygon_labels.size(); ++i) polygon_labels[i] = i % 2 ? -1 : 0;
+    const auto tri = triangle_labels_from_polygons(mesh, polygon_labels);
+    Report report;
+    const Proxy p = make_proxy(mesh, {}, Progress(), report);
+    EXPECT_EQ(p.small_piece_count(), 2);
+    EXPECT_EQ(report.data()["proxy"]["small_pieces"], 2);
+    const auto back = input_labels_from_proxy(p, mesh, proxy_labels_from_input(p, mesh, tri));
+    int eye_triangles = 0;
+    for (int t = 0; t < mesh.triangle_count(); ++t)
+        if (mesh.triangle_polygon[t] >= first_eye) {
+            ++eye_triangles;
+            EXPECT_EQ(back[t], head) << "eye triangle " << t;
+        }
+    EXPECT_GT(eye_triangles, 100);
+
+    // relabel_small_pieces does the same on labels made for the input itself.
+    std::vector<int> direct = tri;
+    relabel_small_pieces(p, mesh, direct);
+    for (int t = 0; t < mesh.triangle_count(); ++t)
+        if (mesh.triangle_polygon[t] >= first_eye) EXPECT_EQ(direct[t], head);
+}
+
+TEST(Proxy, MemoryCapIsHonoured) {
+    const Labelled clean = biped(20000);
+    ProxyOptions o;
+    o.mode = "volume";
+    Report r1;
+    const Proxy free = make_proxy(clean.mesh, o, Progress(), r1);
+    EXPECT_FALSE(free.memory_capped);
+    EXPECT_NEAR(free.voxel_size, o.voxel_ratio * bounding_box_diagonal(clean.mesh),
+                0.01 * free.voxel_size);
+    o.memory_mb = 0.25 * free.grid_mb;
+    Report r2;
+    const Proxy capped = make_proxy(clean.mesh, o, Progress(), r2);
+    EXPECT_TRUE(capped.memory_capped);
+    EXPECT_LE(capped.grid_mb, o.memory_mb);
+    EXPECT_GT(capped.voxel_size, 1.5 * free.voxel_size);
+    EXPECT_EQ(r2.data()["proxy"]["memory_capped"], true);
+    expect_closed_manifold_piece(capped.mesh);
+}
+
+TEST(Proxy, ThinOpenSheetGetsAShell) {
+    // An open square sheet (no inside at all) still gives a closed piece, about two sheets' area.
+    Mesh sheet;
+    const int n = 20;
+    for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) sheet.positions.emplace_back(double(i) / n, double(j) / n, 0.0);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const int a = i * (n + 1) + j;
+            sheet.triangles.push_back({a, a + n + 1, a + n + 2});
+            sheet.triangles.push_back({a, a + n + 2, a + 1});
+        }
+    for (int t = 0; t < sheet.triangle_count(); ++t) sheet.triangle_polygon.push_back(t);
+    sheet.polygon_count = sheet.triangle_count();
+    Report report;
+    const Proxy p = make_proxy(sheet, {}, Progress(), report);
+    EXPECT_EQ(p.path, "volume");
+    expect_closed_manifold_piece(p.mesh);
+    EXPECT_NEAR(total_area(p.mesh), 2.0, 0.3);
+}
+
+TEST(Proxy, OptionsHaveAJsonFormAndAreChecked) {
+    ProxyOptions o;
+    apply_options(o, nlohmann::json{{"voxel_ratio", 0.01}, {"mode", "never"}}, "proxy");
+    EXPECT_DOUBLE_EQ(o.voxel_ratio, 0.01);
+    EXPECT_EQ(o.mode, "never");
+    EXPECT_THROW(apply_options(o, nlohmann::json{{"voxels", 3}}, "proxy"), InputError);
+    const Mesh sphere = test::sphere(1.0, 16);
+    Report r;
+    ProxyOptions bad;
+    bad.mode = "sometimes";
+    EXPECT_THROW(make_proxy(sphere, bad, Progress(), r), InputError);
+    bad = {};
+    bad.voxel_ratio = 0;
+    EXPECT_THROW(make_proxy(sphere, bad, Progress(), r), InputError);
+    // "never" keeps even a broken input as it is, and says why.
+    Mesh open = sphere;
+    open.triangles.pop_back();
+    ProxyOptions never;
+    never.mode = "never";
+    const Proxy p = make_proxy(open, never, Progress(), r);
+    EXPECT_FALSE(p.used);
+    EXPECT_NE(p.reason.find("open boundary"), std::string::npos) << p.reason;
+}
+
+TEST(Proxy, CancelledBeforeTheVolumeStops) {
+    const Labelled clean = biped(2000);
+    auto token = std::make_shared<CancelToken>();
+    token->cancel();
+    ProxyOptions o;
+    o.mode = "volume";
+    Report r;
+    EXPECT_THROW(make_proxy(clean.mesh, o, Progress({}, token), r), CancelledError);
+}
+
+}  // namespace
+}  // namespace segtransfer
