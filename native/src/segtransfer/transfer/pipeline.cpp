@@ -2,6 +2,7 @@
 
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/options.h"
+#include "segtransfer/transfer/proxy_path.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -34,6 +35,7 @@ nlohmann::json options_to_json(const TransferOptions& options) {
             {"skeleton", options.skeleton},
             {"correspond", options.correspond},
             {"skeleton_transfer", options.skeleton_transfer},
+            {"proxy", options.proxy},
             {"auto", options.auto_method}};
 }
 
@@ -67,6 +69,8 @@ TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions
             apply_options(out.correspond, value, "correspond");
         } else if (key == "skeleton_transfer") {
             apply_options(out.skeleton_transfer, value, "skeleton_transfer");
+        } else if (key == "proxy") {
+            apply_options(out.proxy, value, "proxy");
         } else if (key == "auto") {
             apply_options(out.auto_method, value, "auto");
         } else if (key == "name" || key == "description") {
@@ -128,9 +132,10 @@ struct PreparedSource::Impl {
     Labels labels;  // per polygon
     TransferOptions options;
     std::unique_ptr<NearestSource> nearest_source;
-    AnalysedMesh analysed;                // `skeleton` and `auto` only
+    ProxiedMesh proxied;                  // `skeleton` and `auto` only: what is analysed
+    AnalysedMesh analysed;                // `skeleton` and `auto` only (of proxied.working())
     std::vector<int> triangle_labels;
-    std::vector<int> node_labels;         // source skeleton node -> majority part
+    std::vector<int> node_labels;         // source skeleton node -> majority part (of proxied.working())
     AreaShares shares;                    // part -> share of the source's area
 
     std::vector<int> nearest(const Mesh& target, const Progress& progress, Report& report) const;
@@ -153,26 +158,35 @@ Progress sub_progress(const Progress& progress, double from, double to) {
 
 std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progress& progress,
                                                Report& report) const {
+    // On the input itself: the alignment and the nearest surface point need no closed surface.
     const RigidAlignment alignment = nearest_source->align(target, progress, report);
-    return nearest_source->transfer(target, alignment, progress, report);
+    std::vector<int> labels = nearest_source->transfer(target, alignment, progress, report);
+    relabel_small_pieces_of_input(target, options.proxy, labels, report);
+    return labels;
 }
 
 std::vector<int> PreparedSource::Impl::skeleton(const Mesh& target, const Progress& progress,
                                                 Report& report) const {
+    const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     const AnalysedMesh target_analysis =
-        analyse_mesh(target, options.analysis, options.skeleton, progress, report);
-    return transfer_by_skeleton(source, analysed, node_labels, target, target_analysis,
-                                options.correspond, options.skeleton_transfer, progress, report);
+        analyse_mesh(t.working(), options.analysis, options.skeleton, progress, report);
+    return input_labels(t, transfer_by_skeleton(proxied.working(), analysed, node_labels,
+                                                t.working(), target_analysis, options.correspond,
+                                                options.skeleton_transfer, progress, report));
 }
 
 std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progress& progress,
                                                  TargetResult& result) const {
     Report& report = result.report;
+    const AutoOptions& ao = options.auto_method;
+    const Progress align_progress = sub_progress(progress, 0.0, 0.15);
+    const std::vector<RigidAlignment> alignments =
+        nearest_source->align_candidates(target, align_progress, report);
     AutoCandidate rigid;
-    rigid.triangle_labels = nearest(target, sub_progress(progress, 0.0, 0.15), report);
+    rigid.triangle_labels = nearest_source->transfer(target, alignments.front(), align_progress, report);
+    relabel_small_pieces_of_input(target, options.proxy, rigid.triangle_labels, report);
     rigid.ok = true;
-    rigid.chamfer = report.data()["align"].value("chamfer", -1.0);
-    rigid.share_distance = share_distance(part_area_shares(target, rigid.triangle_labels), shares);
+    rigid.chamfer = alignments.front().chamfer;
     AutoCandidate skel;
     try {
         skel.triangle_labels = skeleton(target, sub_progress(progress, 0.15, 1.0), report);
@@ -189,7 +203,38 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     } catch (const std::exception& e) {
         skel.error = e.what();
     }
-    const AutoChoice choice = choose_auto(rigid, skel, options.auto_method);
+    result.alternatives["nearest"] = polygon_labels_from_triangles(target, rigid.triangle_labels);
+    // The skeleton result picks among rigid alignments of nearly equal fit (symmetric shapes
+    // have several: an airplane upside down fits almost as well).
+    if (skel.ok && ao.guide_rigid) {
+        double best = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
+        const double first = best;
+        size_t chosen = 0;
+        for (size_t i = 1; i < alignments.size(); ++i) {
+            if (!(alignments[i].chamfer <= alignments.front().chamfer * (1.0 + ao.chamfer_slack)))
+                continue;
+            progress.check();
+            Report scratch;  // the first candidate's warnings were reported already
+            auto labels = nearest_source->transfer(target, alignments[i], Progress(), scratch);
+            relabel_small_pieces_of_input(target, options.proxy, labels, scratch);
+            const double a = label_agreement(target, labels, skel.triangle_labels);
+            if (a > best) {
+                best = a;
+                chosen = i;
+                rigid.triangle_labels = std::move(labels);
+                rigid.chamfer = alignments[i].chamfer;
+            }
+        }
+        report.data()["auto_guided"] = {{"candidate", chosen},
+                                        {"rotation_index", alignments[chosen].rotation_index},
+                                        {"chamfer", alignments[chosen].chamfer},
+                                        {"agreement", best},
+                                        {"agreement_unguided", first}};
+        result.alternatives["nearest_guided"] =
+            polygon_labels_from_triangles(target, rigid.triangle_labels);
+    }
+    rigid.share_distance = share_distance(part_area_shares(target, rigid.triangle_labels), shares);
+    const AutoChoice choice = choose_auto(rigid, skel, ao);
     if (!skel.ok)
         report.warn("auto_skeleton_failed",
                     "the skeleton method failed (" + skel.error + "); nearest decided", "target");
@@ -205,7 +250,6 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         {"reason", choice.reason},
         {"nearest", {{"chamfer", rigid.chamfer}, {"share_distance", rigid.share_distance}}},
         {"skeleton", skeleton_json}};
-    result.alternatives["nearest"] = polygon_labels_from_triangles(target, rigid.triangle_labels);
     if (skel.ok)
         result.alternatives["skeleton"] = polygon_labels_from_triangles(target, skel.triangle_labels);
     return choice.method == "skeleton" ? std::move(skel.triangle_labels)
@@ -214,7 +258,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
-    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}}) {
+    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
@@ -224,8 +268,11 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     impl_->triangle_labels = tri_labels;
     impl_->shares = part_area_shares(source, tri_labels);
     if (options.method != "nearest") {
-        impl_->analysed = analyse_mesh(source, options.analysis, options.skeleton, Progress(), report);
-        impl_->node_labels = majority_node_labels(impl_->analysed.skeleton, source, tri_labels);
+        impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
+        const Mesh& working = impl_->proxied.working();
+        impl_->analysed = analyse_mesh(working, options.analysis, options.skeleton, Progress(), report);
+        impl_->node_labels = majority_node_labels(impl_->analysed.skeleton, working,
+                                                  working_labels(impl_->proxied, tri_labels));
         report.data()["source_skeleton"] = {
             {"nodes", impl_->analysed.skeleton.node_count()},
             {"links", impl_->analysed.skeleton.links.size()}};

@@ -9,6 +9,7 @@
 #include "segtransfer/core/progress.h"
 #include "segtransfer/core/report.h"
 #include "segtransfer/mesh/intake.h"
+#include "segtransfer/proxy/proxy.h"
 #include "segtransfer/transfer/auto_method.h"
 #include "segtransfer/transfer/skeleton_method.h"
 
@@ -33,6 +34,7 @@ struct TransferOptions {
     CorrespondOptions correspond;    //!< skeleton correspondence (`skeleton` method)
     SkeletonTransferOptions skeleton_transfer;  //!< labels from the correspondence (`skeleton` method)
     AutoOptions auto_method;         //!< the choice between the two (`auto` method; JSON key "auto")
+    ProxyOptions proxy;              //!< watertight proxy of input that is not one closed manifold piece (`skeleton`; `nearest` only relabels small pieces)
 };
 
 //! The methods this build knows, in the order `--help` lists them.
