@@ -111,6 +111,12 @@ NearestSource::~NearestSource() = default;
 
 RigidAlignment NearestSource::align(const Mesh& target, const Progress& progress,
                                     Report& report) const {
+    return align_candidates(target, progress, report).front();
+}
+
+std::vector<RigidAlignment> NearestSource::align_candidates(const Mesh& target,
+                                                            const Progress& progress,
+                                                            Report& report) const {
     const auto start = std::chrono::steady_clock::now();
     progress.check();
     const Impl& m = *impl_;
@@ -150,22 +156,30 @@ RigidAlignment NearestSource::align(const Mesh& target, const Progress& progress
     });
     progress.check();
 
-    int winner = 0;  // smallest chamfer; ties go to the lower rotation index (deterministic)
-    for (int i = 1; i < refine; ++i)
-        if (refined[i].chamfer < refined[winner].chamfer ||
-            (refined[i].chamfer == refined[winner].chamfer && order[i] < order[winner]))
-            winner = i;
+    // Smallest chamfer first; ties go to the lower rotation index (deterministic).
+    std::vector<int> ranked(refine);
+    for (int i = 0; i < refine; ++i) ranked[i] = i;
+    std::sort(ranked.begin(), ranked.end(), [&](int a, int b) {
+        if (refined[a].chamfer != refined[b].chamfer) return refined[a].chamfer < refined[b].chamfer;
+        return order[a] < order[b];
+    });
+    std::vector<RigidAlignment> candidates;
+    for (int i : ranked) {
+        const IcpResult& c = refined[i];
+        // Normalised frames: z = At^T (x_t - ct) / rt, y = R z + t, x_s = cs + rs As y.
+        RigidAlignment a;
+        a.scale = m.frame.radius / frame.radius;
+        a.rotation = m.frame.axes * c.rotation * frame.axes.transpose();
+        a.translation = m.frame.centroid + m.frame.radius * (m.frame.axes * c.translation) -
+                        a.scale * (a.rotation * frame.centroid);
+        a.chamfer = c.chamfer;
+        a.rotation_index = order[i];
+        candidates.push_back(a);
+    }
+    const int winner = ranked.front();
     const int best = order[winner];
     const IcpResult& r = refined[winner];
-
-    // Normalised frames: z = At^T (x_t - ct) / rt, y = R z + t, x_s = cs + rs As y.
-    RigidAlignment alignment;
-    alignment.scale = m.frame.radius / frame.radius;
-    alignment.rotation = m.frame.axes * r.rotation * frame.axes.transpose();
-    alignment.translation = m.frame.centroid + m.frame.radius * (m.frame.axes * r.translation) -
-                            alignment.scale * (alignment.rotation * frame.centroid);
-    alignment.chamfer = r.chamfer;
-    alignment.rotation_index = best;
+    const RigidAlignment& alignment = candidates.front();
 
     if (r.hit_limit) {
         std::ostringstream message;
@@ -180,7 +194,7 @@ RigidAlignment NearestSource::align(const Mesh& target, const Progress& progress
                               {"icp_iterations", r.iterations}};
     report.add_seconds("align", seconds_since(start));
     progress.report(1.0, "align");
-    return alignment;
+    return candidates;
 }
 
 std::vector<int> NearestSource::transfer(const Mesh& target, const RigidAlignment& alignment,

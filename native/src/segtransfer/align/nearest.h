@@ -49,8 +49,12 @@ public:
     NearestSource(const NearestSource&) = delete;
     NearestSource& operator=(const NearestSource&) = delete;
 
-    //! Aligns target to the source.
+    //! Aligns target to the source: the refined candidate with the smallest chamfer.
     RigidAlignment align(const Mesh& target, const Progress& progress, Report& report) const;
+    //! Every refined candidate (`refine_candidates` of them), smallest chamfer first; the first
+    //! is what `align` returns. Report data "align" describes the first.
+    std::vector<RigidAlignment> align_candidates(const Mesh& target, const Progress& progress,
+                                                 Report& report) const;
     //! Per-target-triangle labels: each target triangle takes the label of the source triangle
     //! whose surface is closest to its (aligned) centroid.
     std::vector<int> transfer(const Mesh& target, const RigidAlignment& alignment,

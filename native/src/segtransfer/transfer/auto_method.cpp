@@ -30,6 +30,16 @@ double share_distance(const AreaShares& a, const AreaShares& b) {
     return 0.5 * d;
 }
 
+double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b) {
+    const auto areas = triangle_areas(mesh);
+    double same = 0, total = 0;
+    for (size_t t = 0; t < areas.size() && t < a.size() && t < b.size(); ++t) {
+        total += areas[t];
+        if (a[t] == b[t]) same += areas[t];
+    }
+    return total > 0 ? same / total : 0.0;
+}
+
 namespace {
 
 std::string number(double x) {

@@ -21,9 +21,12 @@ struct AutoOptions {
     double min_matched_share = 0.5;    //!< skeleton is considered only when its correspondence labelled at least this share of the target's skeleton nodes directly (not by propagation)
     double share_margin = 0.02;        //!< skeleton replaces nearest only when its part-area distance to the source is smaller by more than this (total variation, 0-1)
     double max_share_distance = 0.35;  //!< a result whose part areas differ from the source's by more than this (total variation) is implausible
+    bool guide_rigid = true;           //!< among the rigid alignment candidates whose chamfer is within `chamfer_slack` of the best, use the one whose labels agree best with the skeleton method's (resolves symmetric flips)
+    double chamfer_slack = 0.25;       //!< relative: candidates up to (1 + this) x the best chamfer compete
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
-                                                share_margin, max_share_distance)
+                                                share_margin, max_share_distance, guide_rigid,
+                                                chamfer_slack)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -32,6 +35,9 @@ AreaShares part_area_shares(const Mesh& mesh, const std::vector<int>& triangle_l
 
 //! Total variation distance between two share maps (0 = same areas, 1 = disjoint).
 double share_distance(const AreaShares& a, const AreaShares& b);
+
+//! Area-weighted share of the triangles where two labellings of one mesh agree.
+double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b);
 
 //! One method's result on a target, as the chooser sees it.
 struct AutoCandidate {
