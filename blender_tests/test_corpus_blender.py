@@ -185,11 +185,13 @@ def test_module_on_corpus_files_in_blender(entry):
     tgt = CORPUS / (entry["mesh"] if as_target else MANIFEST["target"]["mesh"])
     lab = CORPUS / (entry["labels"] if not as_target else MANIFEST["source"]["labels"])
     before = snapshot_all()
+    options = entry.get("options")
+    intake = (options or {}).get("intake")
     try:
-        s = st.read_mesh(str(src))
+        s = st.read_mesh(str(src), intake)
         ids, names = st.read_labels(str(lab), s.polygon_count)
-        t = st.read_mesh(str(tgt))
-        out, report = st.transfer(s, ids, [t], names=names)
+        t = st.read_mesh(str(tgt), intake)
+        out, report = st.transfer(s, ids, [t], names=names, options=options)
     except st.Error as e:
         assert entry["expect"] == "error", e
         assert type(e).__name__ == ERRORS[entry["error_kind"]]

@@ -64,6 +64,11 @@ def centroid(pts, face):
     return tuple(sum(pts[v][k] for v in face) / len(face) for k in range(3))
 
 
+# The mesh intake's warning codes (mesh/intake.cpp): a property of the input, whatever the method.
+INTAKE_CODES = {"open_mesh", "several_components", "isolated_vertices", "inconsistent_orientation",
+                "non_manifold_edge", "non_manifold_vertex", "zero_area_face_dropped",
+                "polygon_not_simple"}
+
 ANCHORS = [(1.6, 0.0, 0.0), (-1.0, 0.8, 0.0), (-1.0, -0.8, 0.3), (0.0, 0.0, 1.2)]
 NAMES = ["nose", "left", "right", "top"]
 
@@ -386,11 +391,16 @@ def build():
     # a pentagram: one self-intersecting polygon
     pent = [(math.cos(2 * math.pi * k * 2 / 5), math.sin(2 * math.pi * k * 2 / 5), 0.0)
             for k in range(5)]
-    # not reported as polygon_not_simple: ear clipping finds ears on the pentagram, its
-    # triangles overlap silently (docs/reliability.md, open findings)
+    # found by this corpus: ear clipping finds ears on a pentagram, so its overlapping
+    # triangles passed without polygon_not_simple; the edges are now checked for crossings
     entry("self_intersecting_polygon", "one pentagram face (crosses itself)", "ok",
           mesh=put("self_intersecting_polygon.off", off_text(pent, [[0, 1, 2, 3, 4]])),
-          warnings=["open_mesh"])
+          warnings=["open_mesh", "polygon_not_simple"])
+    # a bowtie quad: neither diagonal splits it into two triangles facing its normal
+    bowtie = [(0.0, 0.0, 0.0), (3.0, 0.0, 0.0), (0.0, 1.0, 0.0), (2.0, 1.5, 0.0)]
+    entry("self_intersecting_quad", "one bowtie quad (two opposite edges cross)", "ok",
+          mesh=put("self_intersecting_quad.off", off_text(bowtie, [[0, 1, 2, 3]])),
+          warnings=["open_mesh", "polygon_not_simple"])
     entry("self_intersecting_mesh", "two interpenetrating blobs (surfaces cross)", "ok",
           mesh=put("self_intersecting_mesh.off",
                    off_text(*merge(blob(10, 14), blob(10, 14, offset=(0.8, 0.3, 0.2), rotate=1.0)))),
@@ -438,15 +448,12 @@ def build():
           labels=put("labels_all_unassigned.seg", seg_text([-1] * n)), kind="input",
           message=r"the source has no labelled faces")
     # found by this corpus: the report looped up to the largest value (a hang), and
-    # write_labels_txt allocated a list per value; sparse values are now fine
+    # write_labels_txt allocated a list per value; sparse values are now fine (the Python
+    # module too: it capped values at 1e9, now at INT32_MAX like the .seg reader)
     entry("labels_huge_value", "one face with segment 2000000000 (sparse values)", "ok",
           role="source",
           labels=put("labels_huge_value.seg", seg_text(src_labels[:-1] + [2000000000])),
-          blender="module",
-          # the Python binding caps label values at 1e9 (native/python/bind_mesh.cpp); its
-          # message wrongly says "(-1 or >= 0)": docs/reliability.md, open findings
-          module={"expect": "error", "error_kind": "input",
-                  "message": r"source_labels\[%d\] = 2000000000 is not a label" % (n - 1)})
+          blender="module")
     entry("labels_negative", "segment -5", "error", role="source",
           labels=put("labels_negative.seg", seg_text([-5] + src_labels[1:])), kind="io",
           message=r"labels_negative\.seg line 1: segment -5 is out of range", blender="module")
@@ -464,11 +471,18 @@ def build():
     entry("labels_txt_face_twice", "_labels.txt listing face 3 in two parts", "error",
           role="source", labels=put("labels_twice_labels.txt", "head\n1 2 3\nbody\n3 4\n"),
           kind="io", message=r"labels_twice_labels\.txt line 4: face 3", blender="module")
-    # accepted: the last part has no faces (they stay unassigned; the report lists it missing)
-    entry("labels_txt_truncated", "_labels.txt ending after a part name (no face line)", "ok",
+    # found by this corpus: it was read as an empty last part, so a truncated file passed
+    entry("labels_txt_truncated", "_labels.txt ending after a part name (no face line)", "error",
           role="source",
           labels=put("labels_truncated_labels.txt",
                      labels_txt(src_labels, NAMES).rsplit("\n", 2)[0] + "\n"),
+          kind="io", message=r"labels_truncated_labels\.txt line 7: the file ends after part "
+                             r"name 'top' without its line of face numbers", blender="module")
+    # an empty part written out in full (a blank faces line) is not a truncation
+    entry("labels_txt_empty_part", "_labels.txt whose last part has an empty faces line", "ok",
+          role="source",
+          labels=put("labels_empty_part_labels.txt",
+                     labels_txt(src_labels, NAMES[:3]) + "top\n\n"),
           blender="module")
     entry("labels_txt_garbage", "binary bytes named _labels.txt", "error", role="source",
           labels=put("labels_garbage_labels.txt", b"\x00\x01\x02head\xff\xfe\n1 2\n"),
@@ -528,12 +542,34 @@ def build():
           mesh=put("unknown_extension.stl", text), kind="io", message=r"unknown_extension\.stl",
           blender="file")
 
+    # ---- the skeleton method (analysis, curve skeleton, correspondence: thesis ch. 3-5) on
+    # every accepted hostile mesh and label set above. The intake's warnings are the input's
+    # and exact; the method's own (msp_open_contour, skeleton_part_missing, ...) depend on its
+    # tuning, so they may come on top ("method_warnings": "any"). In Blender a few run (the
+    # rest are the same native path as the module's).
+    in_blender = {"one_face", "large_hole", "different_kind_torus", "labels_all_one"}
+    for base in [e for e in entries if e["expect"] == "ok" and not e.get("slow")]:
+        e = json.loads(json.dumps(base))
+        e["name"] = base["name"] + "_skeleton"
+        e["what"] = base["what"] + " (skeleton method)"
+        e["options"] = {**base.get("options", {}), "method": "skeleton"}
+        e["warnings"] = sorted(set(base["warnings"]) & INTAKE_CODES)
+        e["method_warnings"] = "any"
+        if e["blender"] == "object" and base["name"] not in in_blender:
+            e["blender"] = "skip"
+        entries.append(e)
+    entry("skeleton_base", "the base source and target (skeleton method)", "ok", role="source",
+          labels="files/base_source_labels.txt", options={"method": "skeleton"})
+    entries[-1]["method_warnings"] = "any"
+
     manifest = {
         "about": "Bad-input corpus (issue 14). Generated by tools/make_corpus.py; do not edit by "
                  "hand. role=target: `mesh` is a target of base_source; role=source: `mesh` "
                  "(default base_source.off) with `labels` is the source, onto base_target.off. "
                  "expect=error: error_kind io|input and a regex `message`; expect=ok: the "
-                 "warning codes of intake + transfer. blender: object (build the mesh in "
+                 "warning codes of intake + transfer (method_warnings=any: codes of the "
+                 "method's own stages may come on top). options: per entry (method, "
+                 "intake...). blender: object (build the mesh in "
                  "Blender, run the operator), arrays (Blender cannot hold the mesh; the module "
                  "is called on the arrays inside Blender), module (read the file with the "
                  "module inside Blender), file (a file-level problem: read inside Blender), "

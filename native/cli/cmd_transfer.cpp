@@ -6,6 +6,7 @@
 #include "common.h"
 
 #include "segtransfer/core/errors.h"
+#include "segtransfer/mesh/intake.h"
 #include "segtransfer/mesh/io.h"
 
 #include <filesystem>
@@ -32,6 +33,7 @@ int run_transfer(const TransferArgs& args) {
     Labels labels = read_labels_file(args.source_labels, source.polygon_count);
 
     std::vector<Mesh> meshes;
+    std::vector<Report> intake_reports;  // per target: open_mesh, ... (into its report below)
     std::vector<std::string> names;
     std::vector<std::string> paths;
     int failures = 0;
@@ -39,6 +41,7 @@ int run_transfer(const TransferArgs& args) {
         try {
             Report intake_report;
             meshes.push_back(load_mesh(path, options.intake, intake_report));
+            intake_reports.push_back(std::move(intake_report));
             names.push_back(file_stem(path));
             paths.push_back(path);
         } catch (const Error& e) {
@@ -52,7 +55,9 @@ int run_transfer(const TransferArgs& args) {
     std::filesystem::create_directories(args.out);
     auto cancel = std::make_shared<CancelToken>();
     Progress progress(terminal_progress("transfer"), cancel);
-    const auto results = transfer_labels(source, labels, targets, options, progress, report);
+    auto results = transfer_labels(source, labels, targets, options, progress, report);
+    for (size_t i = 0; i < results.size(); ++i)
+        results[i].report = with_intake_warnings(intake_reports[i], results[i].report);
 
     for (size_t i = 0; i < results.size(); ++i) {
         const auto& r = results[i];

@@ -8,6 +8,7 @@
 #include "segtransfer/mesh/io.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace py = pybind11;
 
@@ -39,10 +40,24 @@ std::vector<int> label_vector(const py::handle& obj, int expected, const char* w
     std::vector<int> out(static_cast<size_t>(a.shape(0)));
     const long long* d = a.data();
     for (size_t i = 0; i < out.size(); ++i) {
-        if (d[i] < -1 || d[i] > 1000000000)
+        if (d[i] < kUnassigned || d[i] > INT32_MAX)
             throw InputError(std::string(what) + "[" + std::to_string(i) + "] = " +
-                             std::to_string(d[i]) + " is not a label (-1 or >= 0)");
+                             std::to_string(d[i]) + " is not a label (-1 = none, or 0 to " +
+                             std::to_string(INT32_MAX) + ")");
         out[i] = static_cast<int>(d[i]);
+    }
+    return out;
+}
+
+py::list warning_list(const Report& report) {
+    py::list out;
+    for (const Warning& w : report.warnings()) {
+        py::dict d;
+        d["code"] = w.code;
+        d["message"] = w.message;
+        d["where"] = w.where;
+        d["skipped"] = w.skipped;
+        out.append(d);
     }
     return out;
 }
@@ -116,18 +131,7 @@ py::dict stats_dict(const Mesh& mesh) {
 }  // namespace
 
 void bind_mesh(py::module_& m) {
-    py::class_<Mesh>(m, "Mesh", "A validated, triangulated mesh (intake from polygons).")
-        .def(py::init([](const py::handle& positions, const py::handle& indices,
-                         const py::handle& sizes, const py::handle& options) {
-                 PolygonSoup soup = soup_from_arrays(positions, indices, sizes);
-                 const IntakeOptions o = intake_options(options);
-                 Report report;
-                 py::gil_scoped_release release;
-                 return intake_polygons(soup, o, report);
-             }),
-             py::arg("positions"), py::arg("indices"), py::arg("sizes"),
-             py::arg("options") = py::none(),
-             "positions: N x 3 floats; indices: flat polygon corners; sizes: corners per polygon.")
+    py::class_<Mesh>(m, "_CoreMesh", "The plain mesh data (base of Mesh).")
         .def_property_readonly("vertex_count", &Mesh::vertex_count)
         .def_property_readonly("triangle_count", &Mesh::triangle_count)
         .def_property_readonly("polygon_count", [](const Mesh& mesh) { return mesh.polygon_count; })
@@ -154,6 +158,23 @@ void bind_mesh(py::module_& m) {
             return "<segtransfer.Mesh " + std::to_string(mesh.vertex_count()) + " vertices, " +
                    std::to_string(mesh.polygon_count) + " polygons>";
         });
+    py::class_<IntakeMesh, Mesh>(m, "Mesh", "A validated, triangulated mesh (intake from polygons).")
+        .def(py::init([](const py::handle& positions, const py::handle& indices,
+                         const py::handle& sizes, const py::handle& options) {
+                 PolygonSoup soup = soup_from_arrays(positions, indices, sizes);
+                 const IntakeOptions o = intake_options(options);
+                 Report report;
+                 py::gil_scoped_release release;
+                 Mesh mesh = intake_polygons(soup, o, report);
+                 return IntakeMesh(std::move(mesh), std::move(report));
+             }),
+             py::arg("positions"), py::arg("indices"), py::arg("sizes"),
+             py::arg("options") = py::none(),
+             "positions: N x 3 floats; indices: flat polygon corners; sizes: corners per polygon.")
+        .def_property_readonly(
+            "warnings", [](const IntakeMesh& mesh) { return warning_list(mesh.intake); },
+            "Intake warnings (open_mesh, several_components, ...): dicts with code, message, "
+            "where, skipped; transfer() puts them into the report of this mesh too.");
 
     m.def(
         "read_mesh",
@@ -163,7 +184,8 @@ void bind_mesh(py::module_& m) {
             const PolygonSoup soup = read_mesh_file(path);
             Report report;
             try {
-                return intake_polygons(soup, o, report);
+                Mesh mesh = intake_polygons(soup, o, report);
+                return IntakeMesh(std::move(mesh), std::move(report));
             } catch (const InputError& e) {
                 throw InputError(path + ": " + e.what());
             }

@@ -3,6 +3,7 @@
 #include "bindings.h"
 
 #include "segtransfer/core/errors.h"
+#include "segtransfer/mesh/intake.h"
 #include "segtransfer/transfer/pipeline.h"
 
 #include <memory>
@@ -32,15 +33,18 @@ void bind_transfer(py::module_& m) {
 
     m.def(
         "_transfer",
-        [](const Mesh& source, const py::handle& source_labels, const std::vector<std::string>& names,
-           const std::vector<const Mesh*>& targets, const std::vector<std::string>& target_names,
+        [](const IntakeMesh& source, const py::handle& source_labels, const std::vector<std::string>& names,
+           const std::vector<const IntakeMesh*>& targets, const std::vector<std::string>& target_names,
            const py::handle& options, const py::object& progress,
            std::shared_ptr<CancelToken> cancel) {
             Labels labels{label_vector(source_labels, source.polygon_count, "source_labels"), names};
             const TransferOptions o = options_from_json(to_json(options));
             if (!cancel) cancel = std::make_shared<CancelToken>();
-            for (const Mesh* t : targets)
+            std::vector<const Mesh*> meshes;
+            for (const IntakeMesh* t : targets) {
                 if (!t) throw InputError("targets must be segtransfer.Mesh objects, got None");
+                meshes.push_back(t);
+            }
 
             // The callback runs on worker threads: take the GIL, and turn a Python exception
             // raised by it into a cancellation that is re-raised once the work has stopped.
@@ -60,13 +64,16 @@ void bind_transfer(py::module_& m) {
                     }
                 };
             }
-            Report report;
+            // the source's intake warnings lead the job's report, each target's its own
+            Report report = with_intake_warnings(source.intake, Report{});
             std::vector<TargetResult> results;
             {
                 py::gil_scoped_release release;
                 Progress p(cb, cancel);
-                results = transfer_labels(source, labels, targets, o, p, report);
+                results = transfer_labels(source, labels, meshes, o, p, report);
             }
+            for (std::size_t i = 0; i < results.size(); ++i)
+                results[i].report = with_intake_warnings(targets[i]->intake, results[i].report);
             if (*callback_error) {
                 PyErr_SetObject(PyObject_Type(callback_error->ptr()), callback_error->ptr());
                 throw py::error_already_set();

@@ -3,8 +3,9 @@
 
 Every entry: an error of the expected kind whose message matches the manifest's regex (CLI: exit
 code 2, one line on stderr, no output for that target), or a result (CLI: exit 0, one label per
-face) whose transfer warnings are the expected ones. Intake warnings (open_mesh, ...) are not in
-the CLI/Python report (the target's intake report is not kept); the C++ corpus test checks them.
+face) whose warnings are exactly the expected ones: the mesh's intake warnings (open_mesh, ...)
+and the transfer's, as the user sees them in the report (the target's entry; for a hostile
+source, the job's own warnings too).
 """
 
 from __future__ import annotations
@@ -51,6 +52,9 @@ def files_of(entry):
 def sets_of(entry):
     out = []
     for stage, values in entry.get("options", {}).items():
+        if not isinstance(values, dict):  # a top-level option: {"method": "skeleton"}
+            out += ["--set", f"{stage}={json.dumps(values)}"]
+            continue
         for key, value in values.items():
             out += ["--set", f"{stage}.{key}={json.dumps(value)}"]
     return out
@@ -60,9 +64,20 @@ def intake_of(entry):
     return entry.get("options", {}).get("intake")
 
 
-def check_transfer_warnings(entry, codes):
-    expected = set(entry["warnings"]) - INTAKE_CODES
-    got = set(codes) - INTAKE_CODES - (ALLOWED_EXTRA - expected)
+def report_codes(entry, report):
+    """The warning codes of the entry's hostile mesh in a report: the target's entry (intake
+    + transfer), plus the job's intake warnings when the source is the hostile one."""
+    codes = {w["code"] for w in report["targets"][0].get("warnings", [])}
+    if entry["role"] == "source":
+        codes |= {w["code"] for w in report.get("warnings", [])} & INTAKE_CODES
+    return codes
+
+
+def check_warnings(entry, codes):
+    expected = set(entry["warnings"])
+    got = set(codes) - (ALLOWED_EXTRA - expected)
+    if entry.get("method_warnings") == "any":  # the method's own codes may come on top
+        got &= INTAKE_CODES
     assert got == expected, (entry["name"], sorted(codes))
 
 
@@ -105,7 +120,7 @@ def test_cli(entry, cli, tmp_path):
     assert t["ok"] is True
     assert len(seg) == segtransfer.read_mesh(str(target), intake_of(entry)).polygon_count
     assert any(int(v) >= 0 for v in seg)
-    check_transfer_warnings(entry, [w["code"] for w in t.get("warnings", [])])
+    check_warnings(entry, report_codes(entry, rep))
     if labels.name.endswith("_labels.txt"):
         names = set(segtransfer.read_labels(str(labels), segtransfer.read_mesh(
             str(source), intake_of(entry)).polygon_count)[1])
@@ -137,7 +152,9 @@ def test_module(entry):
     assert t["ok"] is True, t.get("error")
     assert out[0].shape == (tgt.polygon_count,)
     assert set(np.unique(out[0])) <= set(np.unique(ids)) | {-1}
-    check_transfer_warnings(entry, [w["code"] for w in t.get("warnings", [])])
+    check_warnings(entry, report_codes(entry, report))
+    hostile = tgt if entry["role"] == "target" else src
+    assert {w["code"] for w in hostile.warnings} == set(entry["warnings"]) & INTAKE_CODES
 
 
 ARRAY_ENTRIES = [e for e in ENTRIES if e["blender"] == "arrays"]

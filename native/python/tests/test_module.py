@@ -146,3 +146,41 @@ def test_default_preset_equals_the_built_in_defaults():
     for name in segtransfer.preset_names():
         segtransfer.resolve_options(segtransfer.load_preset(name))  # every preset is valid
     assert {"default", "humanoid", "quadruped"} <= set(segtransfer.preset_names())
+
+
+def test_label_values_go_up_to_int32_max_like_the_seg_reader(blob_mesh):
+    # docs/reliability.md: the binding capped values at 1e9 and said "(-1 or >= 0)" above it
+    mesh, labels = blob_mesh
+    big = np.asarray(labels, np.int64).copy()
+    big[big == 1] = 2**31 - 1
+    out, report = segtransfer.transfer(mesh, big, [mesh], method="nearest")
+    assert report["targets"][0]["ok"] and (out[0] == 2**31 - 1).any()
+    for bad in (2**31, -2):
+        worse = big.copy()
+        worse[3] = bad
+        with pytest.raises(segtransfer.InputError,
+                           match=rf"source_labels\[3\] = {bad} is not a label \(-1 = none, "
+                                 r"or 0 to 2147483647\)"):
+            segtransfer.transfer(mesh, worse, [mesh], method="nearest")
+
+
+def test_intake_warnings_reach_the_mesh_and_the_transfer_report(blob_mesh):
+    # docs/reliability.md: segtransfer.Mesh kept no intake report, so an open target was
+    # accepted silently; now Mesh.warnings and the report's entry of that mesh carry them
+    mesh, labels = blob_mesh
+    assert mesh.warnings == []
+    p, idx, sizes, _ = blob()
+    fan = int(np.argmax(np.asarray(sizes) != 3))  # the north pole's triangle fan
+    keep = list(range(fan, len(sizes)))  # without it: an open mesh
+    starts = np.concatenate([[0], np.cumsum(sizes)])
+    open_idx = np.concatenate([idx[starts[f]:starts[f + 1]] for f in keep])
+    holed = segtransfer.Mesh(p, open_idx, sizes[keep])
+    assert "open_mesh" in {w["code"] for w in holed.warnings}
+    assert {"code", "message", "where", "skipped"} <= set(holed.warnings[0])
+    out, report = segtransfer.transfer(mesh, labels, [holed, mesh], method="nearest")
+    assert out[0] is not None
+    assert "open_mesh" in {w["code"] for w in report["targets"][0]["warnings"]}
+    assert "open_mesh" not in {w["code"] for w in report["targets"][1]["warnings"]}
+    # the source's own intake warnings lead the job's report
+    _, report = segtransfer.transfer(holed, np.asarray(labels)[keep], [mesh], method="nearest")
+    assert "open_mesh" in {w["code"] for w in report["warnings"]}

@@ -347,3 +347,44 @@ TEST(IntakeWarnings, ManyWarningsAreSummarised) {
     for (const Warning& w : report.warnings()) count += w.code == "non_manifold_vertex";
     EXPECT_EQ(count, 21);
 }
+
+// corpus self_intersecting_polygon: ear clipping finds ears on a pentagram, so its overlapping
+// triangles passed without polygon_not_simple (docs/reliability.md).
+TEST(IntakeWarnings, SelfIntersectingPolygonIsNotSimple) {
+    PolygonSoup pentagram;
+    for (int k = 0; k < 5; ++k)
+        pentagram.positions.emplace_back(std::cos(4 * M_PI * k / 5), std::sin(4 * M_PI * k / 5), 0);
+    pentagram.indices = {0, 1, 2, 3, 4};
+    pentagram.sizes = {5};
+    Report report;
+    const Mesh mesh = intake(pentagram, report);
+    EXPECT_EQ(mesh.triangle_count(), 3);
+    EXPECT_TRUE(report.has("polygon_not_simple"));
+    // a bowtie quad (flagged by the quad path: neither split faces its normal)
+    PolygonSoup bowtie;
+    bowtie.positions = {Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(0, 1, 0), Vec3(2, 1.5, 0)};
+    bowtie.indices = {0, 1, 2, 3};
+    bowtie.sizes = {4};
+    Report bowtie_report;
+    (void)intake(bowtie, bowtie_report);
+    EXPECT_TRUE(bowtie_report.has("polygon_not_simple"));
+}
+
+TEST(IntakeWarnings, SimplePolygonsAreNotFlagged) {
+    for (const PolygonSoup& soup : {fx::nonconvex_ngon(200), fx::comb_polygon(33), fx::cube_quads()}) {
+        Report report;
+        (void)intake(soup, report);
+        EXPECT_FALSE(report.has("polygon_not_simple"));
+    }
+    // a keyhole: a square with a square hole joined by a doubled bridge edge (coincident
+    // corners, the two bridge edges overlap, but no edges cross)
+    PolygonSoup keyhole;
+    keyhole.positions = {Vec3(0, 0, 0), Vec3(4, 0, 0), Vec3(4, 4, 0), Vec3(0, 4, 0),
+                         Vec3(1, 1, 0), Vec3(1, 3, 0), Vec3(3, 3, 0), Vec3(3, 1, 0),
+                         Vec3(0, 0, 0), Vec3(1, 1, 0)};
+    keyhole.indices = {0, 1, 2, 3, 8, 4, 5, 6, 7, 9};
+    keyhole.sizes = {10};
+    Report report;
+    (void)intake(keyhole, report);
+    EXPECT_FALSE(report.has("polygon_not_simple"));
+}

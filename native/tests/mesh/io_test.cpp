@@ -303,7 +303,7 @@ TEST(PlyFiles, ElementsWithoutPropertiesCostNothingWhateverTheirCount) {
         "twice.ply", "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
                      "property float z\nelement vertex 0\nproperty float x\nproperty float y\n"
                      "property float z\nend_header\n");
-    EXPECT_EQ(read_error(twice), twice + ":7: a second vertex element");
+    EXPECT_EQ(read_error(twice), twice + " line 7: a second vertex element");
 }
 
 TEST(PlyFiles, AsciiAndItsErrors) {

@@ -150,6 +150,22 @@ TEST(LabelFiles, LabelsTxtErrorsNameFileAndLine) {
     EXPECT_TRUE(contains(error_of([&] { read_labels_txt(zero, 10); }), "face 0 out of range"));
 }
 
+// corpus labels_txt_truncated: a file ending right after a part name was read as an empty
+// last part, so a truncated file passed silently (docs/reliability.md).
+TEST(LabelFiles, LabelsTxtEndingAfterAPartNameIsTruncated) {
+    TempDir dir;
+    const std::string cut = dir.write("c_labels.txt", "head\n1 2\ntail\n");
+    EXPECT_EQ(error_of([&] { read_labels_txt(cut, 4); }),
+              cut + " line 3: the file ends after part name 'tail' without its line of face "
+                    "numbers (truncated? an empty part needs an empty line after its name)");
+    const std::string no_newline = dir.write("n_labels.txt", "head\n1 2\ntail");
+    EXPECT_TRUE(contains(error_of([&] { read_labels_txt(no_newline, 4); }), "line 3: the file ends"));
+    // an empty part written out in full (its faces line is blank) is still fine
+    const Labels empty = read_labels_txt(dir.write("e_labels.txt", "head\n1 2\ntail\n\n"), 4);
+    EXPECT_EQ(empty.names, (std::vector<std::string>{"head", "tail"}));
+    EXPECT_EQ(empty.ids, (std::vector<int>{0, 0, -1, -1}));
+}
+
 TEST(LabelFiles, SegErrorsNameFileAndLine) {
     TempDir dir;
     const std::string short_file = dir.write("s.seg", "1\n2\n");

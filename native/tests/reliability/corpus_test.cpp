@@ -61,7 +61,8 @@ struct Outcome {
     bool ok = false;
     std::string kind;     // io, input, cancelled, internal
     std::string message;
-    std::set<std::string> warnings;
+    std::set<std::string> warnings;         // intake + transfer
+    std::set<std::string> intake_warnings;  // of the hostile mesh's intake alone
     std::vector<int> labels;
     int target_polygons = 0;
     std::set<int> source_values;
@@ -89,6 +90,7 @@ Outcome run_entry(const nlohmann::json& e) {
         const Labels labels = read_labels_file(labels_path, source.polygon_count);
         const Mesh target = intake_polygons(load_soup(target_spec), options.intake, target_report);
         add_codes(as_target ? target_report : source_report, out.warnings);
+        out.intake_warnings = out.warnings;
         out.target_polygons = target.polygon_count;
         out.source_values.insert(labels.ids.begin(), labels.ids.end());
 
@@ -136,6 +138,11 @@ TEST_P(Corpus, GivesItsExpectedOutcome) {
         << "no target face got a part";
     std::set<std::string> expected;
     for (const auto& w : e["warnings"]) expected.insert(w.get<std::string>());
+    if (e.value("method_warnings", "") == "any") {
+        // the method's own codes depend on its tuning; the intake's are the input's
+        EXPECT_EQ(out.intake_warnings, expected);
+        return;
+    }
     std::set<std::string> got;
     for (const auto& c : out.warnings)
         if (!kAllowedExtra.count(c) || expected.count(c)) got.insert(c);

@@ -294,6 +294,18 @@ void analyse_topology(Mesh& mesh, const IntakeOptions& options, Report& report) 
 
 }  // namespace
 
+Report with_intake_warnings(const Report& intake, const Report& report) {
+    Report out;
+    for (const Warning& w : intake.warnings()) {
+        if (w.skipped)
+            out.skip(w.code, w.message, w.where);
+        else
+            out.warn(w.code, w.message, w.where);
+    }
+    out.merge(report);
+    return out;
+}
+
 Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Report& report) {
     StageTimer timer(report, "intake");
     if (soup.sizes.empty()) throw InputError("mesh has no faces");

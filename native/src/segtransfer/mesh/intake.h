@@ -28,6 +28,11 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(IntakeOptions, zero_area_toleran
 //! non-manifold edges and vertices (unless allowed by the options).
 Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Report& report);
 
+//! The warnings of an intake report followed by everything of `report` (its warnings,
+//! seconds, counters, data): how a mesh's intake warnings (open_mesh, several_components, ...)
+//! reach the report of its transfer in the CLI and the Python module.
+Report with_intake_warnings(const Report& intake, const Report& report);
+
 //! Checks a per-polygon label array against the mesh (length, values < names.size() when
 //! named, values >= -1). Throws InputError naming the first bad entry.
 void validate_labels(const Mesh& mesh, const Labels& labels);

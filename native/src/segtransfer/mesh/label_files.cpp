@@ -96,7 +96,9 @@ Labels read_labels_txt(const std::string& path, int face_count) {
     std::vector<long> listed_on(static_cast<std::size_t>(face_count), 0);
     std::unordered_map<std::string, int> id_of;
     // Pairs of lines: a part name, then its faces (1-based). Blank lines between pairs are
-    // tolerated; the faces line always follows its name (it may be blank: an empty part).
+    // tolerated; the faces line always follows its name (it may be blank: an empty part). A
+    // file ending right after a name is truncated (write_labels_txt always writes the faces
+    // line), not an empty part: an error naming the line.
     while (lines.next(line)) {
         if (is_blank(line)) continue;
         const long name_line = lines.number();
@@ -111,7 +113,11 @@ Labels read_labels_txt(const std::string& path, int face_count) {
         auto [it, added] = id_of.emplace(name, static_cast<int>(labels.names.size()));
         if (added) labels.names.push_back(name);
         const int id = it->second;
-        if (!lines.next(line)) break;  // a name with no faces line: an empty part
+        if (!lines.next(line))
+            io_fail_line(path, name_line,
+                         "the file ends after part name " + quote(name) +
+                             " without its line of face numbers (truncated? an empty part needs "
+                             "an empty line after its name)");
         Tokens tokens(line);
         while (tokens.next(token)) {
             if (!parse_integer(token, number))

@@ -26,6 +26,64 @@ double orient(const Point2& a, const Point2& b, const Point2& c) {
     return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
 }
 
+// The polygon in the plane orthogonal to `unit_normal`, relative to its first corner;
+// (u, v, normal) is right-handed, so a polygon wound along the normal is counter-clockwise.
+void project(const std::vector<Vec3>& positions, const int* corners, int n,
+             const Vec3& unit_normal, Point2* p) {
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+        if (std::abs(unit_normal[k]) < std::abs(unit_normal[axis])) axis = k;
+    const Vec3 u = unit_normal.cross(Vec3::Unit(axis)).normalized();
+    const Vec3 v = unit_normal.cross(u);
+    const Vec3& origin = positions[corners[0]];
+    for (int i = 0; i < n; ++i) {
+        const Vec3 d = positions[corners[i]] - origin;
+        p[i] = {d.dot(u), d.dot(v)};
+    }
+}
+
+double extent_of(const Point2* p, int n) {
+    double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
+    for (int i = 0; i < n; ++i) {
+        const Point2& q = p[i];
+        lo_x = std::min(lo_x, q.x), hi_x = std::max(hi_x, q.x);
+        lo_y = std::min(lo_y, q.y), hi_y = std::max(hi_y, q.y);
+    }
+    return std::max(hi_x - lo_x, hi_y - lo_y);
+}
+
+// True when two edges of the closed polygon p cross properly (each edge's ends strictly on
+// both sides of the other, beyond `eps`). Edges that only touch (a corner on an edge, the
+// coincident corners of a keyhole polygon) or overlap collinearly do not count. A sweep over
+// the edges sorted by their smallest x: only edges whose x ranges overlap are compared.
+bool segments_cross(const Point2& a, const Point2& b, const Point2& c, const Point2& d, double eps) {
+    auto side = [&](double o) { return o > eps ? 1 : (o < -eps ? -1 : 0); };
+    return side(orient(a, b, c)) * side(orient(a, b, d)) < 0 &&
+           side(orient(c, d, a)) * side(orient(c, d, b)) < 0;
+}
+
+bool edges_cross(const std::vector<Point2>& p, double eps) {
+    const int n = static_cast<int>(p.size());
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    auto lo = [&](int e) { return std::min(p[e].x, p[(e + 1) % n].x); };
+    auto hi = [&](int e) { return std::max(p[e].x, p[(e + 1) % n].x); };
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return lo(a) < lo(b); });
+    for (int k = 0; k < n; ++k) {
+        const int e = order[k];
+        const Point2 &a = p[e], &b = p[(e + 1) % n];
+        const double e_lo_y = std::min(a.y, b.y), e_hi_y = std::max(a.y, b.y);
+        for (int m = k + 1; m < n && lo(order[m]) <= hi(e); ++m) {
+            const int f = order[m];
+            if (f == (e + 1) % n || e == (f + 1) % n) continue;  // adjacent edges
+            const Point2 &c = p[f], &d = p[(f + 1) % n];
+            if (std::max(c.y, d.y) < e_lo_y || std::min(c.y, d.y) > e_hi_y) continue;
+            if (segments_cross(a, b, c, d, eps)) return true;
+        }
+    }
+    return false;
+}
+
 bool triangulate_quad(const std::vector<Vec3>& positions, const int* c,
                       std::vector<std::array<int, 3>>& out) {
     const Vec3& a = positions[c[0]];
@@ -48,6 +106,7 @@ bool triangulate_quad(const std::vector<Vec3>& positions, const int* c,
         out.push_back({c[0], c[1], c[3]});
         out.push_back({c[1], c[2], c[3]});
     }
+    // A self-intersecting (bowtie) quad has no split with both halves facing its normal.
     return ok02 || ok13;
 }
 
@@ -71,21 +130,9 @@ bool triangulate_polygon(const std::vector<Vec3>& positions, const int* corners,
         return false;
     }
     normal /= normal_length;
-    int axis = 0;
-    for (int k = 1; k < 3; ++k)
-        if (std::abs(normal[k]) < std::abs(normal[axis])) axis = k;
-    const Vec3 u = normal.cross(Vec3::Unit(axis)).normalized();
-    const Vec3 v = normal.cross(u);
-    const Vec3& origin = positions[corners[0]];
     std::vector<Point2> p(n);
-    double lo_x = 0, hi_x = 0, lo_y = 0, hi_y = 0;
-    for (int i = 0; i < n; ++i) {
-        const Vec3 d = positions[corners[i]] - origin;
-        p[i] = {d.dot(u), d.dot(v)};
-        lo_x = std::min(lo_x, p[i].x), hi_x = std::max(hi_x, p[i].x);
-        lo_y = std::min(lo_y, p[i].y), hi_y = std::max(hi_y, p[i].y);
-    }
-    const double extent = std::max(hi_x - lo_x, hi_y - lo_y);
+    project(positions, corners, n, normal, p.data());
+    const double extent = extent_of(p.data(), n);
     // Orientations below this are "collinear"; containment uses it as a margin so a corner
     // lying (numerically) on a candidate diagonal blocks that ear.
     const double eps = 1e-12 * extent * extent;
@@ -113,7 +160,9 @@ bool triangulate_polygon(const std::vector<Vec3>& positions, const int* corners,
         return true;
     };
 
-    bool clean = true;
+    // Ear clipping can find ears on a self-intersecting polygon too (a pentagram has some):
+    // its triangles then overlap without a corner failing, so check the edges themselves.
+    bool clean = !edges_cross(p, eps);
     int remaining = n;
     int i = 0;
     int tries = 0;
