@@ -5,6 +5,7 @@
 
 #include "commands.h"
 #include "common.h"
+#include "defects.h"
 
 #include "segtransfer/core/errors.h"
 #include "segtransfer/eval/metrics.h"
@@ -39,6 +40,8 @@ struct BenchArgs {
     std::string out;
     std::string json_out;
     int limit = 0;
+    std::string defect;          // defect kind applied to the targets (empty: none)
+    bool defect_source = false;  // apply it to the source too
     OptionArgs options;
 };
 
@@ -144,6 +147,18 @@ int run_bench(const BenchArgs& args) {
         tbb::parallel_for(size_t(0), ids.size(), [&](size_t i) {
             models[i] = load_model(psb, category, ids[i], options.intake);
         });
+        if (!args.defect.empty()) {
+            // The ground truth carries over by construction; the humans' segmentations do not
+            // (the Chen et al. metrics are left out).
+            tbb::parallel_for(size_t(args.defect_source ? 0 : 1), models.size(), [&](size_t i) {
+                LabelledMesh d = apply_defect(models[i].mesh, models[i].labels, args.defect,
+                                              1000u + static_cast<unsigned>(models[i].id),
+                                              options.intake);
+                models[i].mesh = std::move(d.mesh);
+                models[i].labels = std::move(d.labels);
+                models[i].humans.clear();
+            });
+        }
         const Model& source = models[0];
         std::vector<const Mesh*> targets;
         for (size_t i = 1; i < models.size(); ++i) targets.push_back(&models[i].mesh);
@@ -192,7 +207,7 @@ int run_bench(const BenchArgs& args) {
             acc.push_back(a);
             secs.push_back(r.seconds);
             for (const auto& [stage, s] : r.report.seconds()) stage_secs[stage].push_back(s);
-            metric_mean.add(metrics[i]);
+            if (!t.humans.empty()) metric_mean.add(metrics[i]);  // none with --defect
             pj["label_accuracy"] = a;
             pj["seconds"] = r.seconds;
             pj["CD"] = metrics[i].cd;
@@ -203,7 +218,8 @@ int run_bench(const BenchArgs& args) {
                     label_accuracy(t.mesh, Labels{labels, source.labels.names}, t.labels);
             pairs_json.push_back(pj);
         }
-        for (size_t i = 0; i < results.size(); ++i) reference_mean.add(reference[i]);
+        for (size_t i = 0; i < results.size(); ++i)
+            if (!models[i + 1].humans.empty()) reference_mean.add(reference[i]);
         row.pairs = static_cast<int>(results.size());
         row.metrics = metric_mean.mean();
         row.reference = reference_mean.mean();
@@ -262,6 +278,7 @@ int run_bench(const BenchArgs& args) {
     if (!args.out.empty()) write_text_file_atomic(args.out, tsv.str());
     if (!args.json_out.empty()) {
         nlohmann::json j = {{"method", options.method}, {"options", options_to_json(options)},
+                            {"defect", args.defect}, {"defect_source", args.defect_source},
                             {"pairs", pairs_json}};
         write_text_file_atomic(args.json_out, j.dump(1) + "\n");
     }
@@ -280,6 +297,15 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--out", args->out, "Also write the table here (TSV)");
     cmd->add_option("--json", args->json_out, "Write per-pair results here (JSON)");
     cmd->add_option("--limit", args->limit, "At most this many targets per category (0 = all)");
+    cmd->add_option("--defect", args->defect,
+                    "Apply this defect to every target before the transfer and score against the "
+                    "carried-over labels (" + defect_choices() + "); no Chen et al. metrics then")
+        ->check([](const std::string& v) {
+            return is_defect_name(v) ? std::string()
+                                     : "unknown defect '" + v + "' (known: " + defect_choices() + ")";
+        });
+    cmd->add_flag("--defect-source", args->defect_source,
+                  "Apply the --defect to the source too");
     args->options.add_to(*cmd);
     cmd->callback([args] {
         const int code = run_bench(*args);

@@ -1,0 +1,34 @@
+#include "defects.h"
+
+#include "fixtures/defects.h"
+
+namespace segtransfer::cli {
+
+std::string defect_choices() {
+    std::string out;
+    for (const auto kind : fixtures::defect_kinds())
+        out += (out.empty() ? "" : ", ") + std::string(fixtures::defect_name(kind));
+    return out;
+}
+
+bool is_defect_name(const std::string& name) {
+    for (const auto kind : fixtures::defect_kinds())
+        if (name == fixtures::defect_name(kind)) return true;
+    return false;
+}
+
+LabelledMesh apply_defect(const Mesh& mesh, const Labels& labels, const std::string& kind,
+                          unsigned seed, IntakeOptions intake) {
+    fixtures::DefectOptions options;
+    options.seed = seed;
+    const fixtures::DefectiveMesh d = fixtures::make_defective(
+        mesh, triangle_labels_from_polygons(mesh, labels.ids), fixtures::parse_defect(kind), options);
+    intake.allow_non_manifold = true;
+    Report report;
+    LabelledMesh out;
+    out.mesh = intake_polygons(d.soup, intake, report);
+    out.labels = Labels{d.labels, labels.names};
+    return out;
+}
+
+}  // namespace segtransfer::cli
