@@ -47,31 +47,30 @@ TEST(AutoMethod, AreaSharesAreAreaWeightedAndSparseLabelsAreFine) {
 
 TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     const AutoOptions o;
+    const double loose = 2 * o.trust_chamfer, tight = o.trust_chamfer / 2;
+    const double plausible_share = o.max_share_distance / 2;
     AutoCandidate failed;
     failed.error = "no skeleton";
-    AutoChoice c = choose_auto(candidate(0.3, 0.1), failed, o);
+    AutoChoice c = choose_auto(candidate(0.3, loose), failed, o);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("no skeleton"), std::string::npos) << c.reason;
 
-    c = choose_auto(candidate(0.3, o.trust_chamfer / 2), candidate(0.0, -1, 1.0), o);
-    EXPECT_EQ(c.method, "nearest");
-    EXPECT_NE(c.reason.find("fits closely"), std::string::npos) << c.reason;
-
-    c = choose_auto(candidate(0.3, 0.1), candidate(0.0, -1, o.min_matched_share / 2), o);
+    c = choose_auto(candidate(0.3, loose),
+                    candidate(plausible_share, -1, o.min_matched_share / 2), o);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("labelled only"), std::string::npos) << c.reason;
 
-    c = choose_auto(candidate(0.9, 0.1), candidate(o.max_share_distance + 0.01, -1, 1.0), o);
+    c = choose_auto(candidate(0.9, loose), candidate(o.max_share_distance + 0.01, -1, 1.0), o);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("differ from the source"), std::string::npos) << c.reason;
 
-    c = choose_auto(candidate(0.3, 0.1), candidate(0.3 - 2 * o.share_margin, -1, 1.0), o);
+    c = choose_auto(candidate(0.3, tight), candidate(plausible_share, -1, 1.0), o);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("fits closely"), std::string::npos) << c.reason;
+
+    c = choose_auto(candidate(0.3, loose), candidate(plausible_share, -1, 1.0), o);
     EXPECT_EQ(c.method, "skeleton");
     EXPECT_NE(c.reason.find("loose"), std::string::npos) << c.reason;
-
-    c = choose_auto(candidate(0.3, 0.1), candidate(0.3 - o.share_margin / 2, -1, 1.0), o);
-    EXPECT_EQ(c.method, "nearest");
-    EXPECT_NE(c.reason.find("not closer"), std::string::npos) << c.reason;
 }
 
 // End to end: both methods run, the choice is reported, the labels are the chosen method's.

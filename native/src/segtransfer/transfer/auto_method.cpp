@@ -54,9 +54,6 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                        const AutoOptions& options) {
     if (!skeleton.ok)
         return {"nearest", "the skeleton method failed on this target (" + skeleton.error + ")"};
-    if (nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer)
-        return {"nearest", "the rigid alignment fits closely (chamfer " + number(nearest.chamfer) +
-                               " <= " + number(options.trust_chamfer) + ")"};
     if (skeleton.matched_share < options.min_matched_share)
         return {"nearest", "the skeleton correspondence labelled only " +
                                number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
@@ -65,14 +62,14 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
         return {"nearest", "the skeleton result's part areas differ from the source's by " +
                                number(skeleton.share_distance) + " (> " +
                                number(options.max_share_distance) + ")"};
-    if (skeleton.share_distance + options.share_margin < nearest.share_distance)
-        return {"skeleton", "the rigid alignment is loose (chamfer " + number(nearest.chamfer) +
-                                ") and the skeleton result's part areas are closer to the source's (" +
-                                number(skeleton.share_distance) + " vs " +
-                                number(nearest.share_distance) + ")"};
-    return {"nearest", "the skeleton result's part areas are not closer to the source's (" +
-                           number(skeleton.share_distance) + " vs " +
-                           number(nearest.share_distance) + ")"};
+    if (nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer)
+        return {"nearest", "the rigid alignment fits closely (chamfer " + number(nearest.chamfer) +
+                               " <= " + number(options.trust_chamfer) + ")"};
+    return {"skeleton", "the rigid alignment is loose (chamfer " + number(nearest.chamfer) + " > " +
+                            number(options.trust_chamfer) +
+                            ") and the skeleton result is plausible (" +
+                            number(100 * skeleton.matched_share) + "% of nodes matched, part areas " +
+                            number(skeleton.share_distance) + " from the source's)"};
 }
 
 }  // namespace segtransfer

@@ -17,16 +17,16 @@
 namespace segtransfer {
 
 struct AutoOptions {
-    double trust_chamfer = 0.02;       //!< nearest decides outright when its alignment chamfer (mean surface distance / mesh radius) is at most this
-    double min_matched_share = 0.5;    //!< skeleton is considered only when its correspondence labelled at least this share of the target's skeleton nodes directly (not by propagation)
-    double share_margin = 0.02;        //!< skeleton replaces nearest only when its part-area distance to the source is smaller by more than this (total variation, 0-1)
-    double max_share_distance = 0.35;  //!< a result whose part areas differ from the source's by more than this (total variation) is implausible
+    double trust_chamfer = 0.08;       //!< nearest decides when its best alignment's chamfer (mean surface distance / mesh radius) is at most this: the shapes fit rigidly
+    double min_matched_share = 0.6;    //!< the skeleton result is plausible only when its correspondence labelled at least this share of the target's skeleton nodes directly (not by propagation)
+    double max_share_distance = 0.25;  //!< ... and when its part areas differ from the source's by at most this (total variation, 0-1)
     bool guide_rigid = true;           //!< among the rigid alignment candidates whose chamfer is within `chamfer_slack` of the best, use the one whose labels agree best with the skeleton method's (resolves symmetric flips)
     double chamfer_slack = 0.25;       //!< relative: candidates up to (1 + this) x the best chamfer compete
+    double min_agreement_gain = 0.1;   //!< a candidate replaces the best-fitting one only when it agrees with the skeleton result on at least this much more of the area
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
-                                                share_margin, max_share_distance, guide_rigid,
-                                                chamfer_slack)
+                                                max_share_distance, guide_rigid, chamfer_slack,
+                                                min_agreement_gain)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).

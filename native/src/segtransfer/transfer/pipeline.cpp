@@ -206,9 +206,10 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     result.alternatives["nearest"] = polygon_labels_from_triangles(target, rigid.triangle_labels);
     // The skeleton result picks among rigid alignments of nearly equal fit (symmetric shapes
     // have several: an airplane upside down fits almost as well).
+    size_t guided = 0;  // which alignment candidate labels the rigid result
     if (skel.ok && ao.guide_rigid) {
-        double best = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
-        const double first = best;
+        const double first = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
+        double best = first + ao.min_agreement_gain;  // to beat
         size_t chosen = 0;
         for (size_t i = 1; i < alignments.size(); ++i) {
             if (!(alignments[i].chamfer <= alignments.front().chamfer * (1.0 + ao.chamfer_slack)))
@@ -222,9 +223,10 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
                 best = a;
                 chosen = i;
                 rigid.triangle_labels = std::move(labels);
-                rigid.chamfer = alignments[i].chamfer;
             }
         }
+        if (chosen == 0) best = first;
+        guided = chosen;
         report.data()["auto_guided"] = {{"candidate", chosen},
                                         {"rotation_index", alignments[chosen].rotation_index},
                                         {"chamfer", alignments[chosen].chamfer},
@@ -234,7 +236,11 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
             polygon_labels_from_triangles(target, rigid.triangle_labels);
     }
     rigid.share_distance = share_distance(part_area_shares(target, rigid.triangle_labels), shares);
-    const AutoChoice choice = choose_auto(rigid, skel, ao);
+    AutoChoice choice = choose_auto(rigid, skel, ao);
+    if (choice.method == "nearest" && guided > 0)
+        choice.reason += "; the rigid alignment is candidate " + std::to_string(guided + 1) +
+                         " of " + std::to_string(alignments.size()) +
+                         ", the one that agrees best with the skeleton result";
     if (!skel.ok)
         report.warn("auto_skeleton_failed",
                     "the skeleton method failed (" + skel.error + "); nearest decided", "target");

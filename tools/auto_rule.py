@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""How the `auto` method's choice fares on a benchmark run, and what other thresholds would do.
+
+Reads the per-pair JSON of `segtransfer bench --method auto --json FILE` (each pair carries the
+accuracy of every method auto ran, under "alternatives", and the signals it decided on, under
+data.auto) and prints, per category: the mean accuracy of nearest, skeleton, the per-pair best
+of the two (an oracle no rule can beat), and auto's choice, then the same for a grid of
+thresholds when --sweep is given. The defaults of AutoOptions were chosen with this script on
+the 16 models per category of ../shared/psb (docs/stages/transfer.md says which run).
+
+    .venv/bin/python tools/auto_rule.py out/bench/auto_all.json [--sweep]
+"""
+from __future__ import annotations
+
+import argparse
+import itertools
+import json
+from collections import defaultdict
+
+GOAL12 = ["Human", "FourLeg", "Ant", "Teddy", "Armadillo", "Bird", "Fish", "Octopus", "Hand",
+          "Plier", "Airplane", "Chair"]
+
+
+def load(path):
+    pairs = [p for p in json.load(open(path))["pairs"] if p.get("ok") and "alternatives" in p]
+    rows = []
+    for p in pairs:
+        a = p["data"]["auto"]
+        s = a["skeleton"]
+        rows.append({
+            "category": p["category"], "target": p["target"], "chosen": a["method"],
+            "acc": p["label_accuracy"], "nearest": p["alternatives"]["nearest"],
+            "skeleton": p["alternatives"].get("skeleton", float("nan")),
+            "guided": p["alternatives"].get("nearest_guided", p["alternatives"]["nearest"]),
+            "agreement": p["data"].get("auto_guided", {}).get("agreement", 0.0),
+            "chamfer": a["nearest"]["chamfer"], "near_share": a["nearest"]["share_distance"],
+            "skel_ok": s["ok"], "matched": s.get("matched_share", 0.0),
+            "skel_share": s.get("share_distance", 1.0)})
+    return rows
+
+
+def rule(r, trust_chamfer, min_matched, margin, max_share):
+    """The decision of choose_auto (transfer/auto_method.cpp) for one pair."""
+    if not r["skel_ok"] or r["chamfer"] <= trust_chamfer or r["matched"] < min_matched:
+        return "nearest"
+    if r["skel_share"] > max_share:
+        return "nearest"
+    return "skeleton" if r["skel_share"] + margin < r["near_share"] else "nearest"
+
+
+def table(rows, pick):
+    by = defaultdict(list)
+    for r in rows:
+        by[r["category"]].append(r)
+    out = {}
+    for c, rs in sorted(by.items()):
+        def m(f):
+            return sum(f(r) for r in rs) / len(rs)
+        out[c] = {"nearest": m(lambda r: r["nearest"]),
+                  "skeleton": m(lambda r: r["skeleton"] if r["skel_ok"] else 0.0),
+                  "best": m(lambda r: max(r["nearest"], r["skeleton"] if r["skel_ok"] else 0)),
+                  "auto": m(lambda r: r[pick(r)] if pick(r) != "skeleton" or r["skel_ok"]
+                            else r["nearest"])}
+    return out
+
+
+def summary(t):
+    g = [c for c in GOAL12 if c in t]
+    mean12 = sum(t[c]["auto"] for c in g) / max(1, len(g))
+    worse = [c for c in t if t[c]["auto"] < max(t[c]["nearest"], t[c]["skeleton"]) - 0.005]
+    mean_all = sum(v["auto"] for v in t.values()) / max(1, len(t))
+    return mean12, mean_all, worse
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("json")
+    ap.add_argument("--sweep", action="store_true", help="try a grid of thresholds")
+    args = ap.parse_args()
+    rows = load(args.json)
+    t = table(rows, lambda r: r["chosen"])
+    print(f"{'category':10s} {'nearest':>8s} {'skeleton':>8s} {'best':>8s} {'auto':>8s}  pairs: chamfer")
+    for c, v in t.items():
+        cats = [r for r in rows if r["category"] == c]
+        chams = sorted(r["chamfer"] for r in cats)
+        print(f"{c:10s} {v['nearest']:8.3f} {v['skeleton']:8.3f} {v['best']:8.3f} {v['auto']:8.3f}"
+              f"  median chamfer {chams[len(chams) // 2]:.3f}, skeleton chosen "
+              f"{sum(r['chosen'] == 'skeleton' for r in cats)}/{len(cats)}")
+    m12, mall, worse = summary(t)
+    print(f"auto: mean over the 12 goal categories {m12:.3f}, over all {mall:.3f}; "
+          f"below the better method in: {', '.join(worse) or 'none'}")
+    if args.sweep:
+        results = []
+        for tc, mm, mg, mx in itertools.product([0.0, 0.01, 0.015, 0.02, 0.03, 0.04, 0.06],
+                                                [0.0, 0.3, 0.5, 0.7],
+                                                [-0.05, 0.0, 0.02, 0.05, 0.1],
+                                                [0.2, 0.35, 0.5, 1.0]):
+            tt = table(rows, lambda r: rule(r, tc, mm, mg, mx))
+            m12, mall, worse = summary(tt)
+            results.append((len(worse), -mall, tc, mm, mg, mx, m12, worse))
+        results.sort(key=lambda x: (x[0], x[1]))
+        for w, nm, tc, mm, mg, mx, m12, worse in results[:15]:
+            print(f"trust_chamfer={tc} min_matched={mm} margin={mg} max_share={mx}: "
+                  f"mean12 {m12:.3f} all {-nm:.3f} worse in {w}: {', '.join(worse)}")
+
+
+if __name__ == "__main__":
+    main()
