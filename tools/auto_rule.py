@@ -32,20 +32,21 @@ def load(path):
             "acc": p["label_accuracy"], "nearest": p["alternatives"]["nearest"],
             "skeleton": p["alternatives"].get("skeleton", float("nan")),
             "guided": p["alternatives"].get("nearest_guided", p["alternatives"]["nearest"]),
-            "agreement": p["data"].get("auto_guided", {}).get("agreement", 0.0),
+            "gain": (p["data"].get("auto_guided", {}).get("agreement", 0.0)
+                     - p["data"].get("auto_guided", {}).get("agreement_unguided", 0.0)),
             "chamfer": a["nearest"]["chamfer"], "near_share": a["nearest"]["share_distance"],
             "skel_ok": s["ok"], "matched": s.get("matched_share", 0.0),
             "skel_share": s.get("share_distance", 1.0)})
     return rows
 
 
-def rule(r, trust_chamfer, min_matched, margin, max_share):
-    """The decision of choose_auto (transfer/auto_method.cpp) for one pair."""
-    if not r["skel_ok"] or r["chamfer"] <= trust_chamfer or r["matched"] < min_matched:
-        return "nearest"
-    if r["skel_share"] > max_share:
-        return "nearest"
-    return "skeleton" if r["skel_share"] + margin < r["near_share"] else "nearest"
+def rule(r, trust_chamfer, min_matched, max_share, min_gain):
+    """The decision of choose_auto (transfer/auto_method.cpp) for one pair: the method whose
+    accuracy counts ("guided" = the rigid alignment candidate picked by the skeleton)."""
+    rigid = "guided" if r["gain"] >= min_gain else "nearest"
+    if not r["skel_ok"] or r["matched"] < min_matched or r["skel_share"] > max_share:
+        return rigid
+    return rigid if r["chamfer"] <= trust_chamfer else "skeleton"
 
 
 def table(rows, pick):
@@ -58,7 +59,7 @@ def table(rows, pick):
             return sum(f(r) for r in rs) / len(rs)
         out[c] = {"nearest": m(lambda r: r["nearest"]),
                   "skeleton": m(lambda r: r["skeleton"] if r["skel_ok"] else 0.0),
-                  "best": m(lambda r: max(r["nearest"], r["skeleton"] if r["skel_ok"] else 0)),
+                  "best": m(lambda r: max(r["nearest"], r["guided"], r["skeleton"] if r["skel_ok"] else 0)),
                   "auto": m(lambda r: r[pick(r)] if pick(r) != "skeleton" or r["skel_ok"]
                             else r["nearest"])}
     return out
@@ -72,13 +73,40 @@ def summary(t):
     return mean12, mean_all, worse
 
 
+def markdown(rows, t, tsv_path):
+    import csv
+    with open(tsv_path, newline="") as f:
+        tsv = list(csv.DictReader(f, delimiter="\t"))
+    auto = {r["category"]: r for r in tsv if r["row"] != "reference"}
+    ref = {r["category"]: r for r in tsv if r["row"] == "reference"}
+    print("| category | nearest | skeleton | **auto** | best of the three per pair | skeleton "
+          "chosen | auto CD | reference CD | auto RI | reference RI | s/pair |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for c, v in t.items():
+        cats = [r for r in rows if r["category"] == c]
+        mark = "" if v["auto"] >= max(v["nearest"], v["skeleton"]) - 0.005 else " (below)"
+        print(f"| {c}{' (goal)' if c in GOAL12 else ''} | {v['nearest']:.3f} | {v['skeleton']:.3f} "
+              f"| **{v['auto']:.3f}**{mark} | {v['best']:.3f} "
+              f"| {sum(r['chosen'] == 'skeleton' for r in cats)}/{len(cats)} "
+              f"| {auto[c]['CD']} | {ref[c]['CD']} | {auto[c]['RI']} | {ref[c]['RI']} "
+              f"| {auto[c]['sec_pair']} |")
+    g = [c for c in GOAL12 if c in t]
+    for name, cs in (("mean, 12 goal categories", g), ("mean, all 19", list(t))):
+        m = {k: sum(t[c][k] for c in cs) / len(cs) for k in ("nearest", "skeleton", "auto", "best")}
+        print(f"| {name} | {m['nearest']:.3f} | {m['skeleton']:.3f} | **{m['auto']:.3f}** "
+              f"| {m['best']:.3f} | | | | | | |")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("json")
     ap.add_argument("--sweep", action="store_true", help="try a grid of thresholds")
+    ap.add_argument("--table", metavar="TSV",
+                    help="print the Markdown table of docs/benchmarks.md, with the partition "
+                         "metrics from this bench TSV of the same run")
     args = ap.parse_args()
     rows = load(args.json)
-    t = table(rows, lambda r: r["chosen"])
+    t = table(rows, lambda r: "acc")  # what auto returned
     print(f"{'category':10s} {'nearest':>8s} {'skeleton':>8s} {'best':>8s} {'auto':>8s}  pairs: chamfer")
     for c, v in t.items():
         cats = [r for r in rows if r["category"] == c]
@@ -89,19 +117,22 @@ def main():
     m12, mall, worse = summary(t)
     print(f"auto: mean over the 12 goal categories {m12:.3f}, over all {mall:.3f}; "
           f"below the better method in: {', '.join(worse) or 'none'}")
+    if args.table:
+        markdown(rows, t, args.table)
     if args.sweep:
         results = []
-        for tc, mm, mg, mx in itertools.product([0.0, 0.01, 0.015, 0.02, 0.03, 0.04, 0.06],
-                                                [0.0, 0.3, 0.5, 0.7],
-                                                [-0.05, 0.0, 0.02, 0.05, 0.1],
-                                                [0.2, 0.35, 0.5, 1.0]):
-            tt = table(rows, lambda r: rule(r, tc, mm, mg, mx))
+        for tc, mm, mx, mg in itertools.product([0.06, 0.07, 0.08, 0.09, 0.1, 0.12],
+                                                [0.0, 0.3, 0.5, 0.6, 0.7],
+                                                [0.2, 0.25, 0.3, 0.35, 1.0],
+                                                [0.05, 0.1, 0.2, 1.1]):
+            tt = table(rows, lambda r: rule(r, tc, mm, mx, mg))
             m12, mall, worse = summary(tt)
-            results.append((len(worse), -mall, tc, mm, mg, mx, m12, worse))
-        results.sort(key=lambda x: (x[0], x[1]))
-        for w, nm, tc, mm, mg, mx, m12, worse in results[:15]:
-            print(f"trust_chamfer={tc} min_matched={mm} margin={mg} max_share={mx}: "
-                  f"mean12 {m12:.3f} all {-nm:.3f} worse in {w}: {', '.join(worse)}")
+            results.append((len(worse), -mall, tc, mm, mx, mg, m12, worse))
+        results.sort(key=lambda x: (x[1], x[0]))
+        for w, nm, tc, mm, mx, mg, m12, worse in results[:15]:
+            print(f"trust_chamfer={tc} min_matched_share={mm} max_share_distance={mx} "
+                  f"min_agreement_gain={mg}: mean12 {m12:.3f} all {-nm:.3f} "
+                  f"below the better method in {w}: {', '.join(worse)}")
 
 
 if __name__ == "__main__":
