@@ -2,10 +2,12 @@
 //! \file skeleton_method.h
 //! The `skeleton` method: analyse both meshes (thesis ch. 3), extract and match their skeletons
 //! (ch. 4), carry the source's part of every skeleton node to its matched target node, and label
-//! the target's surface from the nodes that own its vertices. Boundaries sit where the matched
-//! nodes change part, at the same fraction along corresponding links (the link-ratio idea of 5.3);
-//! the chapter-5 boundary refinement (cutting regions, cylindrical parameterisation, snakes) is
-//! assembled on top of this as its blocks land (docs/stages/transfer.md).
+//! the target's surface from the nodes that own its vertices ("node-owner labels"). Then, with
+//! `refine_boundaries`, every source boundary is carried over by chapter 5 (association, link
+//! ratio by volumetric analysis, cutting regions, cylindrical parameterisation, snake) and the
+//! target is cut along the transferred boundaries; each piece takes the part of the skeleton
+//! portion it holds. A boundary that cannot be transferred is skipped with a warning and the
+//! node-owner labels stay there (docs/stages/transfer.md, "Assembly").
 
 #include "segtransfer/analysis/surface_functions.h"
 #include "segtransfer/core/mesh.h"
@@ -13,6 +15,13 @@
 #include "segtransfer/core/report.h"
 #include "segtransfer/correspond/correspond.h"
 #include "segtransfer/skeleton/skeleton.h"
+#include "segtransfer/transfer/association.h"
+#include "segtransfer/transfer/boundaries.h"
+#include "segtransfer/transfer/cutting_region.h"
+#include "segtransfer/transfer/cylinder_param.h"
+#include "segtransfer/transfer/labels_out.h"
+#include "segtransfer/transfer/snakes.h"
+#include "segtransfer/transfer/volumetric.h"
 
 #include <nlohmann/json.hpp>
 
@@ -21,9 +30,26 @@
 namespace segtransfer {
 
 struct SkeletonTransferOptions {
-    int smoothing_rounds = 3;  //!< majority-filter passes over triangle neighbours after labelling (0 = none)
+    int smoothing_rounds = 3;        //!< majority-filter passes over triangle neighbours of the node-owner labels (0 = none)
+    bool refine_boundaries = false;  //!< carry every source boundary over by chapter 5 and cut the target along them (false: node-owner labels only)
+    bool use_snakes = false;         //!< refine each mapped boundary by the snake of 5.6 (false: the mapped boundary is snapped as it is)
+    bool volumetric_ratio = true;    //!< infer the target link ratio from matched MSP-gradient boundaries (5.3); false: the target boundary sits at the source's link ratio along the matched path
+    double max_border_shift = 1.0;   //!< a transferred boundary is kept only when its mean distance to the node-owner border of the same two parts is at most this x the local link radius (warning transfer_boundary_implausible); a large value keeps every one
+    double home_share = 0.5;         //!< a node-owner region belongs to the cut piece holding more than this share of its area; a piece that several regions of different parts belong to keeps the node-owner labels (an untransferred boundary inside)
+    BoundaryOptions boundaries;      //!< source boundaries (5.1)
+    AssociationOptions association;  //!< boundary -> link (5.2)
+    VolumetricOptions volumetric;    //!< target link ratio (5.3)
+    CuttingRegionOptions cutting_region;  //!< cutting regions (5.4)
+    CylinderOptions cylinder;        //!< cylindrical parameterisation and u alignment (5.5)
+    SnakeOptions snakes;             //!< snake refinement (5.6)
+    LabelsOutOptions labels_out;     //!< snapping, cutting, slivers
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, smoothing_rounds)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, smoothing_rounds,
+                                                refine_boundaries, use_snakes, volumetric_ratio,
+                                                max_border_shift,
+                                                home_share,
+                                                boundaries, association, volumetric,
+                                                cutting_region, cylinder, snakes, labels_out)
 
 //! One side of the method, computed once per mesh (the source is reused for every target).
 struct AnalysedMesh {
@@ -35,8 +61,26 @@ struct AnalysedMesh {
 AnalysedMesh analyse_mesh(const Mesh& mesh, const AnalysisOptions& analysis,
                           const SkeletonOptions& skeleton, const Progress& progress, Report& report);
 
-//! Per-target-triangle labels from the source's per-triangle labels through the skeleton
-//! correspondence. Report data "skeleton_transfer": matched fraction, nodes propagated.
+//! Per-target-triangle labels through the skeleton correspondence. `source_triangle_labels`
+//! (per source triangle) are what the boundaries are extracted from; `source_node_labels` (per
+//! source skeleton node, correspond.h majority_node_labels) give the node-owner labels.
+//! Report data "skeleton_transfer": nodes matched and propagated, the correspondence's search
+//! counters, "source_parts_without_counterpart" (label values of source parts that no target
+//! node took) and, with refinement, "boundaries" (per source boundary: transferred or the
+//! reason it was skipped). Warnings: skeleton_part_missing (per missing part), and for a
+//! skipped boundary transfer_boundary_* or the block's own code (where = "boundary <i>").
+//! Seconds: "transfer" (all of it), "transfer.refine" (the chapter-5 part).
+std::vector<int> transfer_by_skeleton(const Mesh& source, const AnalysedMesh& source_analysis,
+                                      const std::vector<int>& source_triangle_labels,
+                                      const std::vector<int>& source_node_labels,
+                                      const Mesh& target, const AnalysedMesh& target_analysis,
+                                      const CorrespondOptions& correspond,
+                                      const SkeletonTransferOptions& options,
+                                      const Progress& progress, Report& report);
+
+//! The same without the source's triangle labels: node-owner labels only (no boundary can be
+//! extracted); with `refine_boundaries` on it says so once (warning
+//! skeleton_refine_needs_labels). Kept for callers that only have node labels.
 std::vector<int> transfer_by_skeleton(const Mesh& source, const AnalysedMesh& source_analysis,
                                       const std::vector<int>& source_node_labels,
                                       const Mesh& target, const AnalysedMesh& target_analysis,

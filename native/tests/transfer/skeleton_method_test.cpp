@@ -1,0 +1,132 @@
+#include "fixtures/shapes.h"
+
+#include "segtransfer/core/errors.h"
+#include "segtransfer/correspond/correspond.h"
+#include "segtransfer/eval/metrics.h"
+#include "segtransfer/mesh/intake.h"
+#include "segtransfer/transfer/skeleton_method.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+using namespace segtransfer;
+
+namespace {
+
+struct Side {
+    fixtures::Shape shape;
+    Mesh mesh;
+    AnalysedMesh analysed;
+    std::vector<int> triangle_labels;
+    std::vector<int> node_labels;
+};
+
+Side prepare(const fixtures::ShapeParams& params) {
+    Side s;
+    s.shape = fixtures::make_shape(params);
+    s.mesh = fixtures::to_mesh(s.shape);
+    Report report;
+    s.analysed = analyse_mesh(s.mesh, AnalysisOptions{}, SkeletonOptions{}, Progress(), report);
+    s.triangle_labels = triangle_labels_from_polygons(s.mesh, s.shape.labels.ids);
+    s.node_labels = majority_node_labels(s.analysed.skeleton, s.mesh, s.triangle_labels);
+    return s;
+}
+
+fixtures::ShapeParams figure(int faces, uint32_t seed = 0, double pose = 0.0) {
+    fixtures::ShapeParams p;
+    p.target_faces = faces;
+    p.seed = seed;
+    p.pose = pose;
+    return p;
+}
+
+double accuracy(const Side& target, const std::vector<int>& triangle_labels) {
+    Labels candidate{polygon_labels_from_triangles(target.mesh, triangle_labels), target.shape.labels.names};
+    return label_accuracy(target.mesh, candidate, target.shape.labels);
+}
+
+std::vector<int> transfer(const Side& s, const Side& t, const SkeletonTransferOptions& o, Report& report) {
+    return transfer_by_skeleton(s.mesh, s.analysed, s.triangle_labels, s.node_labels, t.mesh,
+                                t.analysed, CorrespondOptions{}, o, Progress(), report);
+}
+
+}  // namespace
+
+TEST(SkeletonMethod, TransferOfAFigureOntoItselfReturnsItsOwnLabels) {
+    const Side s = prepare(figure(8000));
+    SkeletonTransferOptions o;
+    o.refine_boundaries = true;
+    Report report;
+    const auto labels = transfer(s, s, o, report);
+    EXPECT_GE(accuracy(s, labels), 0.99) << report.to_json().dump();
+    // Node-owner labels alone do not get there (the test would pass without the refinement).
+    SkeletonTransferOptions off;
+    off.refine_boundaries = false;
+    Report r_off;
+    EXPECT_LT(accuracy(s, transfer(s, s, off, r_off)), 0.97);
+    // The refinement ran: most boundaries were carried over.
+    EXPECT_TRUE(report.data()["skeleton_transfer"]["refined"].get<bool>());
+    EXPECT_GE(report.counter("skeleton_transfer.boundaries_transferred"),
+              0.7 * report.counter("skeleton_transfer.boundaries"));
+}
+
+TEST(SkeletonMethod, RefinedBoundariesBeatNodeOwnerLabelsOnPosedFigures) {
+    // On these generated figures the MSP-gradient maxima of 5.3 do not correspond between poses
+    // (the ratio inference moves boundaries off), so the refinement is checked with the plain
+    // link ratio (docs/stages/transfer.md, "Assembled method: measured").
+    const Side s = prepare(figure(8000));
+    for (const auto& [seed, pose] : std::vector<std::pair<uint32_t, double>>{{3, 0.5}, {1, 0.3}}) {
+        const Side t = prepare(figure(8000, seed, pose));
+        SkeletonTransferOptions on, off;
+        on.refine_boundaries = true;
+        on.volumetric_ratio = false;
+        off.refine_boundaries = false;
+        Report r_on, r_off;
+        const double a_on = accuracy(t, transfer(s, t, on, r_on));
+        const double a_off = accuracy(t, transfer(s, t, off, r_off));
+        EXPECT_FALSE(r_off.data()["skeleton_transfer"]["refined"].get<bool>());
+        EXPECT_GT(a_on, a_off + 0.01) << "seed " << seed << ": refined " << a_on << " node-owner " << a_off;
+    }
+}
+
+TEST(SkeletonMethod, ASourcePartMissingOnTheTargetIsListedAndTheRestCompletes) {
+    const Side s = prepare(figure(6000));
+    fixtures::ShapeParams p = figure(6000, 1);
+    p.tail = false;
+    const Side t = prepare(p);
+    const auto& names = s.shape.labels.names;
+    const int tail = static_cast<int>(std::find(names.begin(), names.end(), "tail") - names.begin());
+    ASSERT_LT(tail, static_cast<int>(names.size()));
+    Report report;
+    const auto labels = transfer(s, t, SkeletonTransferOptions{}, report);
+    ASSERT_EQ(static_cast<int>(labels.size()), t.mesh.triangle_count());
+    const auto missing = report.data()["skeleton_transfer"]["source_parts_without_counterpart"];
+    EXPECT_NE(std::find(missing.begin(), missing.end(), tail), missing.end()) << missing.dump();
+    EXPECT_TRUE(report.has("skeleton_part_missing"));
+    EXPECT_EQ(std::count(labels.begin(), labels.end(), tail), 0);
+    // Every boundary is accounted for: transferred, or skipped with a reason.
+    for (const auto& b : report.data()["skeleton_transfer"]["boundaries"])
+        if (!b["transferred"].get<bool>()) EXPECT_FALSE(b["reason"].get<std::string>().empty());
+}
+
+TEST(SkeletonMethod, WithoutTheSourceTriangleLabelsTheNodeOwnerLabelsAreUsedAndReported) {
+    const Side s = prepare(figure(4000));
+    Report report;
+    const auto labels = transfer_by_skeleton(s.mesh, s.analysed, s.node_labels, s.mesh, s.analysed,
+                                             CorrespondOptions{}, SkeletonTransferOptions{},
+                                             Progress(), report);
+    EXPECT_TRUE(report.has("skeleton_refine_needs_labels"));
+    EXPECT_FALSE(report.data()["skeleton_transfer"]["refined"].get<bool>());
+    EXPECT_GT(accuracy(s, labels), 0.8);
+}
+
+TEST(SkeletonMethod, ABadHomeShareIsAnInputError) {
+    const Side s = prepare(figure(2000));
+    SkeletonTransferOptions o;
+    o.home_share = 1.5;
+    Report report;
+    EXPECT_THROW(transfer(s, s, o, report), InputError);
+}
