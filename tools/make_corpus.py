@@ -547,17 +547,25 @@ def build():
     # and exact; the method's own (msp_open_contour, skeleton_part_missing, ...) depend on its
     # tuning, so they may come on top ("method_warnings": "any"). In Blender a few run (the
     # rest are the same native path as the module's).
+    # The entries above name the `nearest` method, whose warnings are exact; the product's
+    # default, `auto`, runs nearest and skeleton on every target, so each accepted entry runs
+    # with it too (method warnings may come on top, as for the skeleton method).
     in_blender = {"one_face", "large_hole", "different_kind_torus", "labels_all_one"}
-    for base in [e for e in entries if e["expect"] == "ok" and not e.get("slow")]:
-        e = json.loads(json.dumps(base))
-        e["name"] = base["name"] + "_skeleton"
-        e["what"] = base["what"] + " (skeleton method)"
-        e["options"] = {**base.get("options", {}), "method": "skeleton"}
-        e["warnings"] = sorted(set(base["warnings"]) & INTAKE_CODES)
-        e["method_warnings"] = "any"
-        if e["blender"] == "object" and base["name"] not in in_blender:
-            e["blender"] = "skip"
-        entries.append(e)
+    accepted = [e for e in entries if e["expect"] == "ok" and not e.get("slow")]
+    for e in entries:
+        if "method" not in e.get("options", {}):
+            e["options"] = {**e.get("options", {}), "method": "nearest"}
+    for method in ("skeleton", "auto"):
+        for base in accepted:
+            e = json.loads(json.dumps(base))
+            e["name"] = base["name"] + "_" + method
+            e["what"] = base["what"] + f" ({method} method)"
+            e["options"] = {**base.get("options", {}), "method": method}
+            e["warnings"] = sorted(set(base["warnings"]) & INTAKE_CODES)
+            e["method_warnings"] = "any"
+            if e["blender"] == "object" and (base["name"] not in in_blender or method == "auto"):
+                e["blender"] = "skip"
+            entries.append(e)
     entry("skeleton_base", "the base source and target (skeleton method)", "ok", role="source",
           labels="files/base_source_labels.txt", options={"method": "skeleton"})
     entries[-1]["method_warnings"] = "any"

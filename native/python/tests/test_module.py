@@ -62,7 +62,7 @@ def test_transfer_onto_itself_and_a_moved_copy_returns_the_parts():
     assert report["targets"][1]["name"] == "moved"
     assert report["targets"][1]["ok"] is True
     assert set(report["targets"][1]["parts"]) == set(NAMES)
-    assert report["options"]["method"] == "nearest"
+    assert report["options"]["method"] == "auto"
 
 
 def test_bad_labels_and_options_raise_input_error(blob_mesh):

@@ -162,6 +162,25 @@ TEST(Proxy, FarApartPiecesKeepTheLargest) {
     for (int v : back) EXPECT_GE(v, 0);
 }
 
+// Regression (corpus components_500): an object made only of small pieces has no body; every
+// piece used to be relabelled from the largest one.
+TEST(Proxy, ManySmallPiecesWithoutABodyAreAllKept) {
+    Mesh many = test::sphere(0.1, 8);
+    for (int k = 1; k < 60; ++k)
+        many = test::joined(many, test::transformed(test::sphere(0.1, 8), Eigen::Matrix3d::Identity(),
+                                                    Vec3(0.5 * (k % 8), 0.5 * (k / 8), 0), 1.0));
+    const Proxy pieces = find_pieces(many, {});
+    EXPECT_EQ(pieces.small_piece_count(), 0);
+    std::vector<int> labels(many.triangle_count());
+    for (int t = 0; t < many.triangle_count(); ++t) labels[t] = t % 7;
+    const std::vector<int> before = labels;
+    relabel_small_pieces(pieces, many, labels);
+    EXPECT_EQ(labels, before);
+    // With a body holding most of the area the same pieces are small ones.
+    const Mesh with_body = test::joined(test::sphere(3.0, 48), many);
+    EXPECT_EQ(find_pieces(with_body, {}).small_piece_count(), 60);
+}
+
 TEST(Proxy, QuadMeshWithSplitSeamsIsWelded) {
     const Labelled clean = biped(3000);
     fixtures::DefectOptions o;

@@ -115,9 +115,10 @@ TEST(SkeletonMethod, ASourcePartMissingOnTheTargetIsListedAndTheRestCompletes) {
 TEST(SkeletonMethod, WithoutTheSourceTriangleLabelsTheNodeOwnerLabelsAreUsedAndReported) {
     const Side s = prepare(figure(4000));
     Report report;
+    SkeletonTransferOptions options;
+    options.refine_boundaries = true;  // asked for, but impossible without the labels
     const auto labels = transfer_by_skeleton(s.mesh, s.analysed, s.node_labels, s.mesh, s.analysed,
-                                             CorrespondOptions{}, SkeletonTransferOptions{},
-                                             Progress(), report);
+                                             CorrespondOptions{}, options, Progress(), report);
     EXPECT_TRUE(report.has("skeleton_refine_needs_labels"));
     EXPECT_FALSE(report.data()["skeleton_transfer"]["refined"].get<bool>());
     EXPECT_GT(accuracy(s, labels), 0.8);

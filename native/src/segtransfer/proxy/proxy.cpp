@@ -39,6 +39,9 @@ void check_options(const ProxyOptions& o) {
     if (!(o.small_piece_share >= 0.0 && o.small_piece_share < 1.0))
         throw InputError("option 'proxy.small_piece_share' must be in [0, 1), got " +
                          std::to_string(o.small_piece_share));
+    if (!(o.min_body_share >= 0.0 && o.min_body_share <= 1.0))
+        throw InputError("option 'proxy.min_body_share' must be in [0, 1], got " +
+                         std::to_string(o.min_body_share));
     if (!(o.weld_tolerance >= 0.0 && o.weld_tolerance < 0.1))
         throw InputError("option 'proxy.weld_tolerance' must be in [0, 0.1), got " +
                          std::to_string(o.weld_tolerance));
@@ -266,9 +269,15 @@ Proxy find_pieces(const Mesh& input, const ProxyOptions& options) {
     const int largest = static_cast<int>(
         std::max_element(proxy.piece_area.begin(), proxy.piece_area.end()) - proxy.piece_area.begin());
     proxy.piece_small.assign(count, 0);
-    for (int p = 0; p < count; ++p)
+    double body = 0.0;  // area of the pieces that are not small
+    for (int p = 0; p < count; ++p) {
         proxy.piece_small[p] =
             p != largest && proxy.piece_area[p] < options.small_piece_share * total ? 1 : 0;
+        if (!proxy.piece_small[p]) body += proxy.piece_area[p];
+    }
+    // Small pieces are details of a body (eyes, buttons). An object made only of small pieces
+    // (500 bolts, a bead curtain) has no body to give them a part: keep every piece.
+    if (body < options.min_body_share * total) proxy.piece_small.assign(count, 0);
     return proxy;
 }
 

@@ -31,9 +31,11 @@ struct ProxyOptions {
     double min_thickness = 1.5;  //!< thinnest wall of the volume proxy, in voxels: an open sheet becomes a shell this thick; every surface moves outward by half of it
     double small_piece_share = 0.02;  //!< a piece (connected after welding) with less than this share of the total area is left out of the proxy and takes the part of the nearest labelled body surface (eyes, teeth, buttons); the largest piece is always kept
     double weld_tolerance = 1e-7;  //!< vertices whose positions round to the same cell of this size x bounding-box diagonal are one vertex (the seams of exported meshes)
+    double min_body_share = 0.5;   //!< small pieces are only set apart when the other pieces (the body) hold at least this share of the area; otherwise (an object of many small pieces) every piece is kept
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProxyOptions, mode, voxel_ratio, memory_mb,
-                                                min_thickness, small_piece_share, weld_tolerance)
+                                                min_thickness, small_piece_share, weld_tolerance,
+                                                min_body_share)
 
 //! A proxy and what is needed to move labels between it and the input it was made from.
 struct Proxy {

@@ -135,6 +135,7 @@ struct PreparedSource::Impl {
     ProxiedMesh proxied;                  // `skeleton` and `auto` only: what is analysed
     AnalysedMesh analysed;                // `skeleton` and `auto` only (of proxied.working())
     std::vector<int> triangle_labels;
+    std::vector<int> working_labels;      // per triangle of proxied.working()
     std::vector<int> node_labels;         // source skeleton node -> majority part (of proxied.working())
     AreaShares shares;                    // part -> share of the source's area
 
@@ -170,9 +171,10 @@ std::vector<int> PreparedSource::Impl::skeleton(const Mesh& target, const Progre
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     const AnalysedMesh target_analysis =
         analyse_mesh(t.working(), options.analysis, options.skeleton, progress, report);
-    return input_labels(t, transfer_by_skeleton(proxied.working(), analysed, node_labels,
-                                                t.working(), target_analysis, options.correspond,
-                                                options.skeleton_transfer, progress, report));
+    return input_labels(t, transfer_by_skeleton(proxied.working(), analysed, working_labels,
+                                                node_labels, t.working(), target_analysis,
+                                                options.correspond, options.skeleton_transfer,
+                                                progress, report));
 }
 
 std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progress& progress,
@@ -264,7 +266,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
-    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}}) {
+    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
@@ -277,8 +279,9 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
         impl_->analysed = analyse_mesh(working, options.analysis, options.skeleton, Progress(), report);
-        impl_->node_labels = majority_node_labels(impl_->analysed.skeleton, working,
-                                                  working_labels(impl_->proxied, tri_labels));
+        impl_->working_labels = working_labels(impl_->proxied, tri_labels);
+        impl_->node_labels =
+            majority_node_labels(impl_->analysed.skeleton, working, impl_->working_labels);
         report.data()["source_skeleton"] = {
             {"nodes", impl_->analysed.skeleton.node_count()},
             {"links", impl_->analysed.skeleton.links.size()}};

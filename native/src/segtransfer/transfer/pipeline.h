@@ -25,7 +25,7 @@ namespace segtransfer {
 //! Options of the whole transfer; the JSON form (presets) has one object per stage, keyed by the
 //! stage name, plus the top-level fields.
 struct TransferOptions {
-    std::string method = "nearest";  //!< "auto" (both below, the more plausible per target), "nearest" (rigid alignment + nearest surface point) or "skeleton" (skeleton correspondence, thesis ch. 3-5)
+    std::string method = "auto";  //!< "auto" (both below, the more plausible per target), "nearest" (rigid alignment + nearest surface point) or "skeleton" (skeleton correspondence, thesis ch. 3-5)
     int jobs = 0;                    //!< targets processed at once; 0 = one per core
     IntakeOptions intake;            //!< mesh intake (validation, repair)
     AlignOptions align;              //!< rigid alignment of the `nearest` method
