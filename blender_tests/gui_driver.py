@@ -108,7 +108,9 @@ def tick():
             if "written" in operators.last_run:
                 finish({"error": "finished before Esc", **state})
                 return None
-            if progress and progress[-1][0] > 0.0:
+            # Esc once a first target is done (with the auto method one target takes about a
+            # second here), so the test sees finished targets written and the rest unchanged.
+            if operators.last_run.get("targets_done", 0) >= 1:
                 win = bpy.context.window_manager.windows[0]
                 win.event_simulate(type="ESC", value="PRESS")
                 win.event_simulate(type="ESC", value="RELEASE")

@@ -8,6 +8,7 @@ background: synchronous) and the headless script:
 
 from __future__ import annotations
 
+import re
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -86,6 +87,7 @@ class Job:
     cancelled: bool = False
     cancel_token: object = None
     progress: tuple[float, str] = (0.0, "")
+    targets_done: int = 0  # targets finished so far (from the native progress messages)
     lock: threading.Lock = field(default_factory=threading.Lock)
 
 
@@ -141,13 +143,20 @@ def gather(context, source, targets, settings: Settings) -> Job:
                settings.write, choice, cancel_token=module.CancelToken())
 
 
+#: the native pipeline's message when a target finishes: "3 of 24 targets done"
+_DONE = re.compile(r"(\d+) of \d+ targets done")
+
+
 def run_native(job: Job) -> None:
     """The native work; fills job.labels / job.report / job.error. No bpy here."""
     module = N.load(ADDON_PACKAGE, ADDON_DIR)
 
     def progress(fraction, text):
+        done = _DONE.match(str(text))
         with job.lock:
             job.progress = (float(fraction), str(text))
+            if done:
+                job.targets_done = max(job.targets_done, int(done.group(1)))
 
     try:
         intake = job.options.get("intake") or None

@@ -109,9 +109,11 @@ class SEGTRANSFER_OT_transfer(bpy.types.Operator):
             return {"PASS_THROUGH"}  # the rest of Blender stays usable meanwhile
         with job.lock:
             fraction, text = job.progress
+            done = job.targets_done
         context.window_manager.progress_update(int(fraction * 100))
         status = (f"SegTransfer: {text or 'starting'} ({fraction * 100:.0f}%, "
-                  f"{len(job.targets)} targets)  Esc: cancel")
+                  f"{done} of {len(job.targets)} targets done)  Esc: cancel")
+        last_run["targets_done"] = done
         if not last_run["progress"] or last_run["progress"][-1] != (fraction, text):
             last_run["progress"].append((fraction, text))
         last_run["status"] = status
