@@ -106,3 +106,21 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
                              source_shape.labels),
               0.99);
 }
+
+TEST(AutoMethod, APartWithAnImplausibleAreaFallsBackToTheRigidResult) {
+    const Mesh m = three_triangles();  // areas 0.5, 0.5, 2
+    const AreaShares source{{0, 1.0 / 3}, {1, 1.0 / 6}, {2, 0.5}};
+    const std::vector<int> rigid{0, 1, 2};
+    std::vector<int> skeleton{0, 0, 2};  // part 1 is missing from the skeleton result
+    AutoOptions o;
+    o.max_part_ratio = 0;  // off: nothing changes
+    EXPECT_TRUE(fall_back_per_part(m, source, rigid, skeleton, o).empty());
+    EXPECT_EQ(skeleton, (std::vector<int>{0, 0, 2}));
+    o.max_part_ratio = 2;
+    const auto parts = fall_back_per_part(m, source, rigid, skeleton, o);
+    EXPECT_EQ(skeleton, (std::vector<int>{0, 1, 2}));
+    EXPECT_EQ(parts.at("1").at("method"), "nearest");
+    EXPECT_DOUBLE_EQ(parts.at("1").at("area_ratio").get<double>(), 0.0);
+    EXPECT_EQ(parts.at("0").at("method"), "skeleton");
+    EXPECT_EQ(parts.at("2").at("method"), "skeleton");
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 
 namespace segtransfer {
 
@@ -70,6 +71,28 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                             ") and the skeleton result is plausible (" +
                             number(100 * skeleton.matched_share) + "% of nodes matched, part areas " +
                             number(skeleton.share_distance) + " from the source's)"};
+}
+
+nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_shares,
+                                  const std::vector<int>& rigid_labels, std::vector<int>& labels,
+                                  const AutoOptions& options) {
+    nlohmann::json parts = nlohmann::json::object();
+    if (!(options.max_part_ratio > 0)) return parts;
+    const AreaShares target_shares = part_area_shares(target, labels);
+    std::set<int> weak;
+    for (const auto& [part, share] : source_shares) {
+        const auto it = target_shares.find(part);
+        const double ratio = (it == target_shares.end() ? 0.0 : it->second) / share;
+        const bool implausible =
+            ratio > options.max_part_ratio || ratio * options.max_part_ratio < 1.0;
+        if (implausible) weak.insert(part);
+        parts[std::to_string(part)] = {{"method", implausible ? "nearest" : "skeleton"},
+                                       {"area_ratio", ratio}};
+    }
+    if (weak.empty()) return parts;
+    for (size_t t = 0; t < labels.size() && t < rigid_labels.size(); ++t)
+        if (weak.count(labels[t]) || weak.count(rigid_labels[t])) labels[t] = rigid_labels[t];
+    return parts;
 }
 
 }  // namespace segtransfer

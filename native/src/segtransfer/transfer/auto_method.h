@@ -23,10 +23,11 @@ struct AutoOptions {
     bool guide_rigid = true;           //!< among the rigid alignment candidates whose chamfer is within `chamfer_slack` of the best, use the one whose labels agree best with the skeleton method's (resolves symmetric flips)
     double chamfer_slack = 0.25;       //!< relative: candidates up to (1 + this) x the best chamfer compete
     double min_agreement_gain = 0.1;   //!< a candidate replaces the best-fitting one only when it agrees with the skeleton result on at least this much more of the area
+    double max_part_ratio = 0.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
-                                                min_agreement_gain)
+                                                min_agreement_gain, max_part_ratio)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -58,5 +59,14 @@ struct AutoChoice {
 //! skeleton candidate falls back to nearest.
 AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skeleton,
                        const AutoOptions& options);
+
+//! Per-part fallback (options.max_part_ratio > 0): where the skeleton result gives a part an
+//! implausible area (its share against the source's outside [1/ratio, ratio]), the triangles
+//! that either result puts in that part take the rigid result's labels. Returns, per source
+//! part, {"method", "area_ratio"} for the report; `labels` (the skeleton result) is changed in
+//! place.
+nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_shares,
+                                  const std::vector<int>& rigid_labels, std::vector<int>& labels,
+                                  const AutoOptions& options);
 
 }  // namespace segtransfer

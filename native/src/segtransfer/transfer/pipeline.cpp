@@ -260,8 +260,23 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         {"skeleton", skeleton_json}};
     if (skel.ok)
         result.alternatives["skeleton"] = polygon_labels_from_triangles(target, skel.triangle_labels);
-    return choice.method == "skeleton" ? std::move(skel.triangle_labels)
-                                       : std::move(rigid.triangle_labels);
+    if (choice.method != "skeleton") return std::move(rigid.triangle_labels);
+    nlohmann::json parts =
+        fall_back_per_part(target, shares, rigid.triangle_labels, skel.triangle_labels, ao);
+    int fallen = 0;
+    for (auto& [part, decision] : parts.items()) {
+        if (decision["method"] == "nearest") ++fallen;
+        const int v = std::stoi(part);
+        if (v >= 0 && v < static_cast<int>(labels.names.size())) decision["name"] = labels.names[v];
+    }
+    if (fallen > 0)
+        report.warn("auto_part_fallback",
+                    std::to_string(fallen) +
+                        " parts had an implausible area in the skeleton result and take the "
+                        "rigid result's labels",
+                    "target");
+    if (!parts.empty()) report.data()["auto"]["parts"] = parts;
+    return std::move(skel.triangle_labels);
 }
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
