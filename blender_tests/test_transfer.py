@@ -184,3 +184,29 @@ def test_saved_user_preset_is_listed_and_used(scene, tmp_path, monkeypatch):
     props.samples = 0
     assert run() == {"FINISHED"}
     assert operators.last_run["report"]["options"]["align"]["samples"] == 777
+
+
+def test_a_part_name_taken_on_the_target_never_overwrites_its_attribute(scene):
+    """The target already has a FLOAT face attribute called like a part ("head": user data):
+    it stays as it was; the part's BOOLEAN is the hidden .temp_face_map_0 (as Blender's own
+    conversion names a clash) and the name comes back from the record when the target is then
+    the source (docs/addon.md)."""
+    source, labels, targets = scene
+    target = targets[0]
+    user = target.data.attributes.new(PART_NAMES[0], "FLOAT", "FACE")
+    values = np.arange(len(target.data.polygons), dtype=np.float32)
+    user.data.foreach_set("value", values)
+    assert run() == {"FINISHED"}
+    attr = target.data.attributes[PART_NAMES[0]]
+    assert attr.data_type == "FLOAT"
+    back = np.empty(len(values), np.float32)
+    attr.data.foreach_get("value", back)
+    assert np.array_equal(back, values)
+    assert [g.name for g in target.vertex_groups] == PART_NAMES
+    if IS_3X:
+        assert [fm.name for fm in target.face_maps] == PART_NAMES
+        return
+    assert target.data.attributes[".temp_face_map_0"].data_type == "BOOLEAN"
+    from addon.blender import read_parts
+
+    assert read_parts.read_parts(target).names == PART_NAMES
