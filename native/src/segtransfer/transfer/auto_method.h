@@ -23,7 +23,7 @@ struct AutoOptions {
     bool guide_rigid = true;           //!< among the rigid alignment candidates whose chamfer is within `chamfer_slack` of the best, use the one whose labels agree best with the skeleton method's (resolves symmetric flips)
     double chamfer_slack = 0.25;       //!< relative: candidates up to (1 + this) x the best chamfer compete
     double min_agreement_gain = 0.1;   //!< a candidate replaces the best-fitting one only when it agrees with the skeleton result on at least this much more of the area
-    double max_part_ratio = 0.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
+    double max_part_ratio = 3.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
