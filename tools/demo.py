@@ -118,7 +118,9 @@ def main() -> int:
                           f"{name}: {acc:.0%} correct"))
     render(views, str(out / "demo.png"), up="z", azimuth=-60.0, elevation=10.0)
     print(f"mean label accuracy {sum(accuracies) / len(accuracies):.3f}; "
-          f"{wall / len(targets):.2f} s per target including starting Blender and file input/output")
+          f"{wall / len(targets):.2f} s per target including "
+          f"{'starting Blender, ' if 'addon' in report else 'starting the program, '}"
+          "file input/output")
     print(f"wrote {out}/<target>.seg, <target>_labels.txt, report.json, demo.png"
           + ("" if "addon" not in report else ", scene.blend, result.blend"))
     return 0
