@@ -64,6 +64,15 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("differ from the source"), std::string::npos) << c.reason;
 
+    // Far-off part areas, but the two results disagree almost everywhere on a loose fit.
+    AutoCandidate disagreeing = candidate(o.max_share_distance + 0.01, -1, 1.0);
+    disagreeing.agreement = o.disagreement_override / 2;
+    c = choose_auto(candidate(0.1, loose), disagreeing, o);
+    EXPECT_EQ(c.method, "skeleton");
+    EXPECT_NE(c.reason.find("agree on only"), std::string::npos) << c.reason;
+    c = choose_auto(candidate(0.1, tight), disagreeing, o);
+    EXPECT_EQ(c.method, "nearest");
+
     c = choose_auto(candidate(0.3, tight), candidate(plausible_share, -1, 1.0), o);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("fits closely"), std::string::npos) << c.reason;

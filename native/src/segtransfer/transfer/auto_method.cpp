@@ -59,11 +59,21 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
         return {"nearest", "the skeleton correspondence labelled only " +
                                number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
                                number(100 * options.min_matched_share) + "%)"};
-    if (skeleton.share_distance > options.max_share_distance)
+    const bool loose = !(nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer);
+    if (skeleton.share_distance > options.max_share_distance) {
+        if (loose && skeleton.agreement >= 0 && skeleton.agreement < options.disagreement_override)
+            return {"skeleton", "the rigid and skeleton results agree on only " +
+                                    number(100 * skeleton.agreement) +
+                                    "% of the area and the rigid alignment is loose (chamfer " +
+                                    number(nearest.chamfer) +
+                                    "): the skeleton result is kept although its part areas differ "
+                                    "from the source's by " +
+                                    number(skeleton.share_distance)};
         return {"nearest", "the skeleton result's part areas differ from the source's by " +
                                number(skeleton.share_distance) + " (> " +
                                number(options.max_share_distance) + ")"};
-    if (nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer)
+    }
+    if (!loose)
         return {"nearest", "the rigid alignment fits closely (chamfer " + number(nearest.chamfer) +
                                " <= " + number(options.trust_chamfer) + ")"};
     return {"skeleton", "the rigid alignment is loose (chamfer " + number(nearest.chamfer) + " > " +

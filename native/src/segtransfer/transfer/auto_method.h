@@ -23,11 +23,13 @@ struct AutoOptions {
     bool guide_rigid = true;           //!< among the rigid alignment candidates whose chamfer is within `chamfer_slack` of the best, use the one whose labels agree best with the skeleton method's (resolves symmetric flips)
     double chamfer_slack = 0.25;       //!< relative: candidates up to (1 + this) x the best chamfer compete
     double min_agreement_gain = 0.1;   //!< a candidate replaces the best-fitting one only when it agrees with the skeleton result on at least this much more of the area
+    double disagreement_override = 0.2;  //!< when the rigid and skeleton results agree on less than this share of the area and the rigid fit is loose, one of them is badly wrong and the skeleton result is kept even if its part areas are far from the source's (0 = never)
     double max_part_ratio = 3.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
-                                                min_agreement_gain, max_part_ratio)
+                                                min_agreement_gain, disagreement_override,
+                                                max_part_ratio)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -48,6 +50,7 @@ struct AutoCandidate {
     double share_distance = 1.0;       //!< part areas against the source's
     double chamfer = -1.0;             //!< nearest only: alignment chamfer
     double matched_share = -1.0;       //!< skeleton only: directly matched share of target nodes
+    double agreement = -1.0;           //!< skeleton only: area share where it agrees with the rigid result (-1 = unknown)
 };
 
 struct AutoChoice {

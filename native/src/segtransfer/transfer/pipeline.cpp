@@ -238,6 +238,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
             polygon_labels_from_triangles(target, rigid.triangle_labels);
     }
     rigid.share_distance = share_distance(part_area_shares(target, rigid.triangle_labels), shares);
+    if (skel.ok)
+        skel.agreement = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
     AutoChoice choice = choose_auto(rigid, skel, ao);
     if (choice.method == "nearest" && guided > 0)
         choice.reason += "; the rigid alignment is candidate " + std::to_string(guided + 1) +
@@ -250,6 +252,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     if (skel.ok) {
         skeleton_json["matched_share"] = skel.matched_share;
         skeleton_json["share_distance"] = skel.share_distance;
+        skeleton_json["agreement"] = skel.agreement;
     } else {
         skeleton_json["error"] = skel.error;
     }
