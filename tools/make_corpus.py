@@ -527,6 +527,15 @@ def build():
     entry("ply_empty_element_huge_count",
           "binary PLY with an extra property-less element of count 1e18 (fuzz_ply timeout)", "ok",
           mesh=put("empty_element_huge_count.ply", junk), blender="file")
+    # found by fuzz_ply: a list count read as a double was cast to an integer before its range
+    # was checked (undefined behaviour for 3e22; UBSan)
+    ascii_ply = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                 "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                 "end_header\n0 0 0\n1 0 0\n0 1 0\n3e22 0 1 2\n")
+    entry("ply_list_count_huge", "ASCII PLY face with list count 3e22 (fuzz_ply)", "error",
+          mesh=put("list_count_huge.ply", ascii_ply), kind="io",
+          message=r"list_count_huge\.ply line 13: list count '3e22' is not valid here",
+          blender="file")
     entry("ply_garbage_header", "a PLY whose header never ends", "error",
           mesh=put("garbage.ply", b"ply\nformat ascii 1.0\nelement vertex 3\n" + b"x" * 300),
           kind="io", message=r"garbage\.ply", blender="file")

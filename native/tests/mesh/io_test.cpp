@@ -282,6 +282,29 @@ TEST(PlyFiles, GarbageCountsAreRefusedBeforeAllocating) {
     EXPECT_TRUE(contains(read_error(dir.write("list.ply", data)), "binary data ends early (face 0 of 1)"));
 }
 
+// Regression (fuzz_ply, long run 2026-12-15: UBSan "3.00005e+22 is outside the range of
+// representable values of type 'long long'"): list counts and indices are read as doubles and
+// were cast to integers before their range was checked. Fails under the asan preset's UBSan
+// without the fix (a Release build happens to give the same error).
+TEST(PlyFiles, HugeNanAndFractionalListCountsAreRefusedBeforeAnyCast) {
+    TempDir dir;
+    const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                             "property float y\nproperty float z\nelement face 1\n"
+                             "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+    const std::string huge = dir.write("huge.ply", head + "3e22 0 1 2\n");
+    EXPECT_EQ(read_error(huge), huge + " line 13: list count '3e22' is not valid here");
+    EXPECT_TRUE(contains(read_error(dir.write("nan.ply", head + "nan 0 1 2\n")), "list count 'nan'"));
+    EXPECT_TRUE(contains(read_error(dir.write("half.ply", head + "2.5 0 1 2\n")), "list count '2.5'"));
+    const std::string index = dir.write("index.ply", head + "3 0 1 1e30\n");
+    EXPECT_TRUE(contains(read_error(index), "vertex index 1000000000000000019884624838656"))
+        << read_error(index);
+    // binary counts cannot be NaN or fractional: a list count type must be an integer type
+    const std::string floats = dir.write(
+        "f.ply", "ply\nformat binary_little_endian 1.0\nelement face 1\n"
+                 "property list float int vertex_indices\nend_header\n");
+    EXPECT_EQ(read_error(floats), floats + " line 4: bad list count type 'float'");
+}
+
 // Regression (fuzz_ply timeout, CI 2026-12-15): an element without properties takes no bytes,
 // so a huge count of it used to loop for ever; a second vertex element is refused.
 TEST(PlyFiles, ElementsWithoutPropertiesCostNothingWhateverTheirCount) {

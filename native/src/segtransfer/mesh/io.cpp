@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <string_view>
@@ -424,10 +425,11 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
         return e.name == "face" && p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index");
     };
     auto add_corner = [&](double value, long long f, long ln) {
-        if (!(value >= 0 && value < static_cast<double>(nv)) || value != static_cast<long long>(value)) {
+        if (!(value >= 0 && value < static_cast<double>(nv)) || value != std::floor(value)) {
+            // no cast before the range is known: converting 3e22 or NaN to an integer is undefined
+            const bool whole = std::abs(value) < 9e18 && value == std::floor(value);
             const std::string message = "face " + str(f) + " has vertex index " +
-                                        (value == static_cast<long long>(value) ? str(static_cast<long long>(value))
-                                                                                 : std::to_string(value)) +
+                                        (whole ? str(static_cast<long long>(value)) : std::to_string(value)) +
                                         " out of range (file has " + str(nv) + " vertices)";
             if (ln > 0) io_fail_line(path, ln, message);
             io_fail(path, message);
@@ -475,7 +477,8 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
                             soup.positions.back()[p.name[0] - 'x'] = x;
                         continue;
                     }
-                    if (x < 0 || x != static_cast<long long>(x) || x > available)
+                    // range first: casting 3e22 or NaN to an integer is undefined (fuzz_ply)
+                    if (!(x >= 0 && x <= available) || x != std::floor(x))
                         io_fail_line(path, ln, "list count " + quote(token) + " is not valid here");
                     const long long n = static_cast<long long>(x);
                     expected += static_cast<int>(n);
@@ -519,7 +522,7 @@ PolygonSoup read_ply(const std::string& path, const std::string& data) {
                     continue;
                 }
                 if (x < 0) io_fail(path, e.name + " " + str(i) + " has a negative list count");
-                const long long n = static_cast<long long>(x);
+                const long long n = static_cast<long long>(x);  // an integer type (header)
                 const std::size_t bytes = static_cast<std::size_t>(n) * ply_size(p.type);
                 if (bytes > cursor.remaining()) ends_early(i);
                 if (!is_corner_list(e, p)) {
