@@ -126,8 +126,18 @@ TEST(Proxy, CapsuleWithHoleGetsClosedVolumeProxy) {
     EXPECT_EQ(p.holes_closed, 1);
     EXPECT_TRUE(report.has("proxy_volume"));
     expect_closed_manifold_piece(p.mesh);
-    // A solid capsule, not a thin shell of the open one: its area is the capsule's.
-    EXPECT_NEAR(total_area(p.mesh), total_area(capsule), 0.06 * total_area(capsule));
+    // A solid capsule, not a thin shell of the open one (twice the area): its area is that of
+    // the capsule grown by the half thickness the volume adds (0.75 voxel; the default voxel
+    // aims at proxy.min_triangles here, coarser than voxel_ratio).
+    const double r = 0.3, length = 1.4, d = 0.5 * ProxyOptions{}.min_thickness * p.voxel_size;
+    const double kPi = 3.14159265358979;
+    const double exact = 2 * kPi * r * length + 4 * kPi * r * r;
+    const double grown = (2 * kPi * (r + d) * length + 4 * kPi * (r + d) * (r + d)) *
+                         total_area(capsule) / exact;  // with the tessellation's shortfall
+    EXPECT_NEAR(total_area(p.mesh), grown, 0.03 * grown);
+    EXPECT_GT(p.voxel_size, ProxyOptions{}.voxel_ratio * bounding_box_diagonal(open));
+    EXPECT_NEAR(p.mesh.triangle_count(), ProxyOptions{}.min_triangles,
+                0.2 * ProxyOptions{}.min_triangles);
 }
 
 TEST(Proxy, TwoOverlappingPiecesBecomeOne) {
@@ -277,10 +287,62 @@ TEST(Proxy, SmallEyesTakeTheBodyLabelAroundThem) {
         if (mesh.triangle_polygon[t] >= first_eye) EXPECT_EQ(direct[t], head);
 }
 
+TEST(Proxy, VolumeProxySizeFollowsTheInput) {
+    // About as many proxy triangles as the input has, within [min_triangles, max_triangles]:
+    // a 3k-face input gets about min_triangles, a 20k one about 20k, a 50k one max_triangles.
+    ProxyOptions o;
+    o.mode = "volume";
+    o.min_triangles = 6000;
+    o.max_triangles = 15000;
+    for (const auto& [faces, aim] : std::vector<std::pair<int, int>>{{3000, 6000}, {10000, 10000}, {50000, 15000}}) {
+        SCOPED_TRACE(faces);
+        const Labelled b = biped(faces);
+        Report report;
+        const Proxy p = make_proxy(b.mesh, o, Progress(), report);
+        expect_closed_manifold_piece(p.mesh);
+        EXPECT_NEAR(p.target_triangles, aim, 0.05 * aim);
+        EXPECT_EQ(report.data()["proxy"]["target_triangles"], p.target_triangles);
+        EXPECT_NEAR(p.mesh.triangle_count(), aim, 0.2 * aim);
+        const auto back = input_labels_from_proxy(p, b.mesh, proxy_labels_from_input(p, b.mesh, b.tri));
+        EXPECT_GE(agreement(b.mesh, back, b.tri), 0.98);
+    }
+    // max_triangles = 0: the voxel is voxel_ratio x diagonal, whatever the size.
+    o.max_triangles = 0;
+    const Labelled small = biped(3000);
+    Report r;
+    const Proxy fine = make_proxy(small.mesh, o, Progress(), r);
+    EXPECT_EQ(fine.target_triangles, 0);
+    EXPECT_NEAR(fine.voxel_size, o.voxel_ratio * bounding_box_diagonal(small.mesh), 0.01 * fine.voxel_size);
+}
+
+TEST(Proxy, BodyWithoutSmallPiecesLeavesOutTheEyes) {
+    const Labelled clean = biped(3000);
+    const Labelled d = defective(clean, DefectKind::Pieces);
+    const Proxy pieces = find_pieces(d.mesh, {});
+    ASSERT_GT(pieces.small_piece_count(), 0);
+    Mesh body;
+    std::vector<int> kept;
+    ASSERT_TRUE(body_without_small_pieces(pieces, d.mesh, body, kept));
+    ASSERT_EQ(static_cast<int>(kept.size()), body.triangle_count());
+    EXPECT_EQ(body.triangle_count(), clean.mesh.triangle_count());  // what the defect added, gone
+    EXPECT_EQ(body.vertex_count(), clean.mesh.vertex_count());
+    for (int t = 0; t < body.triangle_count(); ++t) {
+        EXPECT_FALSE(pieces.piece_small[pieces.input_piece[kept[t]]]);
+        for (int k = 0; k < 3; ++k)
+            EXPECT_EQ(body.positions[body.triangles[t][k]], d.mesh.positions[d.mesh.triangles[kept[t]][k]]);
+        EXPECT_LT(body.triangle_polygon[t], body.polygon_count);
+    }
+    // Nothing small: no copy, the input itself is the body.
+    EXPECT_FALSE(body_without_small_pieces(find_pieces(clean.mesh, {}), clean.mesh, body, kept));
+    EXPECT_TRUE(body.triangles.empty());
+    EXPECT_TRUE(kept.empty());
+}
+
 TEST(Proxy, MemoryCapIsHonoured) {
     const Labelled clean = biped(20000);
     ProxyOptions o;
     o.mode = "volume";
+    o.max_triangles = 0;  // the finest voxel, voxel_ratio x diagonal: a grid worth capping
     Report r1;
     const Proxy free = make_proxy(clean.mesh, o, Progress(), r1);
     EXPECT_FALSE(free.memory_capped);
@@ -330,6 +392,12 @@ TEST(Proxy, OptionsHaveAJsonFormAndAreChecked) {
     EXPECT_THROW(make_proxy(sphere, bad, Progress(), r), InputError);
     bad = {};
     bad.voxel_ratio = 0;
+    EXPECT_THROW(make_proxy(sphere, bad, Progress(), r), InputError);
+    bad = {};
+    bad.min_triangles = 30000;  // above max_triangles
+    EXPECT_THROW(make_proxy(sphere, bad, Progress(), r), InputError);
+    bad = {};
+    bad.max_triangles = -1;
     EXPECT_THROW(make_proxy(sphere, bad, Progress(), r), InputError);
     // "never" keeps even a broken input as it is, and says why.
     Mesh open = sphere;

@@ -16,6 +16,7 @@ struct VolumeResult {
     Mesh mesh;                   //!< largest piece of the extracted surface, triangles
     double voxel_size = 0.0;     //!< voxel edge used
     bool memory_capped = false;  //!< the voxel was enlarged to fit the budget
+    int target_triangles = 0;    //!< triangle count the voxel aimed at (0: none)
     double grid_mb = 0.0;        //!< FloatGrid::memUsage of the distance grid, MiB
     int pieces_dropped = 0;      //!< further pieces of the extracted surface left out
     bool closed_manifold = false;  //!< every edge of `mesh` has exactly two triangles

@@ -32,6 +32,10 @@ void check_options(const ProxyOptions& o) {
     if (!(o.voxel_ratio > 0.0 && o.voxel_ratio <= 0.5))
         throw InputError("option 'proxy.voxel_ratio' must be in (0, 0.5], got " +
                          std::to_string(o.voxel_ratio));
+    if (o.min_triangles < 100 || o.max_triangles < 0 || (o.max_triangles > 0 && o.max_triangles < o.min_triangles))
+        throw InputError("options 'proxy.min_triangles' (" + std::to_string(o.min_triangles) +
+                         ") and 'proxy.max_triangles' (" + std::to_string(o.max_triangles) +
+                         ") must satisfy 100 <= min_triangles <= max_triangles, or max_triangles = 0");
     if (!(o.memory_mb > 0.0)) throw InputError("option 'proxy.memory_mb' must be positive");
     if (!(o.min_thickness >= 0.0 && o.min_thickness <= 10.0))
         throw InputError("option 'proxy.min_thickness' must be in [0, 10] voxels, got " +
@@ -303,6 +307,7 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
         if (proxy.path == "volume") {
             j["voxel_size"] = proxy.voxel_size;
             j["memory_capped"] = proxy.memory_capped;
+            j["target_triangles"] = proxy.target_triangles;
             j["grid_mb"] = proxy.grid_mb;
             j["holes_closed"] = proxy.holes_closed;
             j["pieces_dropped"] = proxy.pieces_dropped;
@@ -391,6 +396,7 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
     proxy.reason = why.str();
     proxy.voxel_size = v.voxel_size;
     proxy.memory_capped = v.memory_capped;
+    proxy.target_triangles = v.target_triangles;
     proxy.grid_mb = v.grid_mb;
     proxy.pieces_dropped = v.pieces_dropped;
     proxy.mesh = std::move(v.mesh);
@@ -407,6 +413,37 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
                     "the volume proxy still has open or non-manifold edges after " +
                         std::to_string(v.attempts) + " conversions");
     return finish();
+}
+
+bool body_without_small_pieces(const Proxy& pieces, const Mesh& input, Mesh& body,
+                               std::vector<int>& kept) {
+    body = Mesh();
+    kept.clear();
+    if (pieces.small_piece_count() == 0) return false;
+    ST_ASSERT(static_cast<int>(pieces.input_piece.size()) == input.triangle_count(),
+              "the pieces were found on another mesh");
+    std::vector<int> remap(input.vertex_count(), -1);
+    std::vector<int> polygon(input.polygon_count, -1);
+    for (int t = 0; t < input.triangle_count(); ++t) {
+        if (pieces.piece_small[pieces.input_piece[t]]) continue;
+        std::array<int, 3> f{};
+        for (int k = 0; k < 3; ++k) {
+            int& v = remap[input.triangles[t][k]];
+            if (v < 0) {
+                v = body.vertex_count();
+                body.positions.push_back(input.positions[input.triangles[t][k]]);
+            }
+            f[k] = v;
+        }
+        body.triangles.push_back(f);
+        int& p = polygon[input.triangle_polygon[t]];
+        if (p < 0) p = body.polygon_count++;
+        body.triangle_polygon.push_back(p);
+        kept.push_back(t);
+    }
+    body.stats = input.stats;
+    body.stats.components = std::max(1, input.stats.components - pieces.small_piece_count());
+    return true;
 }
 
 std::vector<int> proxy_labels_from_input(const Proxy& proxy, const Mesh& input,

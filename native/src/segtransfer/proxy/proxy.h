@@ -26,16 +26,18 @@ namespace segtransfer {
 
 struct ProxyOptions {
     std::string mode = "auto";  //!< "auto": a proxy only for input that is not one closed manifold piece; "volume": always the OpenVDB proxy (tests, benchmarks); "never": always the input as it is
-    double voxel_ratio = 0.005;  //!< voxel edge / bounding-box diagonal of the kept pieces (1/200), before the memory cap
+    double voxel_ratio = 0.005;  //!< finest voxel edge / bounding-box diagonal of the kept pieces (1/200); the voxel grows for `max_triangles` and the memory cap
+    int min_triangles = 10000;   //!< the volume proxy aims at about as many triangles as the kept pieces have, but at least this many (a low-poly input still gets a usable proxy) ...
+    int max_triangles = 20000;   //!< ... and at most this many (a dense input gets a coarser voxel: the conversion, the label mappings and the skeleton analysis all grow with it); 0: no aim, the voxel is `voxel_ratio` x diagonal
     double memory_mb = 256.0;    //!< budget of the distance grid in MiB (its leaves and their parents, what grows with the resolution; OpenVDB's fixed ~2 MiB tree top and its temporaries during the conversion come on top); the voxel grows until the grid fits, InputError if it cannot
     double min_thickness = 1.5;  //!< thinnest wall of the volume proxy, in voxels: an open sheet becomes a shell this thick; every surface moves outward by half of it
     double small_piece_share = 0.02;  //!< a piece (connected after welding) with less than this share of the total area is left out of the proxy and takes the part of the nearest labelled body surface (eyes, teeth, buttons); the largest piece is always kept
     double weld_tolerance = 1e-7;  //!< vertices whose positions round to the same cell of this size x bounding-box diagonal are one vertex (the seams of exported meshes)
     double min_body_share = 0.5;   //!< small pieces are only set apart when the other pieces (the body) hold at least this share of the area; otherwise (an object of many small pieces) every piece is kept
 };
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProxyOptions, mode, voxel_ratio, memory_mb,
-                                                min_thickness, small_piece_share, weld_tolerance,
-                                                min_body_share)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProxyOptions, mode, voxel_ratio, min_triangles,
+                                                max_triangles, memory_mb, min_thickness,
+                                                small_piece_share, weld_tolerance, min_body_share)
 
 //! A proxy and what is needed to move labels between it and the input it was made from.
 struct Proxy {
@@ -52,6 +54,7 @@ struct Proxy {
     int holes_closed = 0;       //!< "volume": boundary loops closed by fans before the conversion
     double voxel_size = 0.0;    //!< "volume": voxel edge used, in input units
     bool memory_capped = false;  //!< "volume": the voxel was enlarged to fit `memory_mb`
+    int target_triangles = 0;   //!< "volume": the proxy triangle count aimed at (0: none, `max_triangles` = 0)
     double grid_mb = 0.0;       //!< "volume": memory of the distance grid, MiB
     int pieces_dropped = 0;     //!< "volume": further pieces of the extracted surface left out
 
@@ -72,6 +75,14 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
 //! building anything (`used` false, path "input"). For methods that label the input itself and
 //! only need relabel_small_pieces(). Throws InputError for bad options or no triangles.
 Proxy find_pieces(const Mesh& input, const ProxyOptions& options);
+
+//! The input without the small pieces of `pieces` (from find_pieces or make_proxy on `input`):
+//! their triangles and the vertices only they use are left out; `kept` receives, per triangle of
+//! the result, its input triangle. For the rigid alignment, whose frame and samples an eye or a
+//! button should not move. Returns false (and leaves `body` and `kept` empty) when there is no
+//! small piece: use the input itself.
+bool body_without_small_pieces(const Proxy& pieces, const Mesh& input, Mesh& body,
+                               std::vector<int>& kept);
 
 //! Per-proxy-triangle labels from per-input-triangle ones: each proxy triangle takes the label
 //! of the nearest labelled input triangle of a kept piece (exact copies on the welded path).

@@ -37,6 +37,10 @@ constexpr double kMiB = 1024.0 * 1024.0;
 // margin), plus the leaves' parents (0.3-0.6 MiB). The real size is checked after conversion.
 constexpr double kBytesPerSurfaceVoxel = 90.0;
 constexpr double kParentBytes = 0.5 * 1024.0 * 1024.0;
+// Triangles that volumeToMesh extracts per voxel^2 of surface: one quad (two triangles) per
+// voxel edge the surface crosses, 1.5 crossings per voxel^2 averaged over orientations, so 3;
+// measured 3.4 on the generated 20k biped (the thickening moves the surface out a little).
+constexpr double kTrianglesPerSurfaceVoxel = 3.4;
 constexpr int kMaxAttempts = 4;  // conversions at most (memory overrun or broken topology retries)
 
 struct Extracted {
@@ -182,14 +186,24 @@ VolumeResult build_volume(const std::vector<Vec3>& positions,
 
     VolumeResult result;
     double h = options.voxel_ratio * diagonal;
+    if (options.max_triangles > 0) {
+        // About as many proxy triangles as the input has, within [min, max]: the voxel that
+        // gives that many on this much surface, never finer than voxel_ratio x diagonal.
+        result.target_triangles = static_cast<int>(std::clamp<size_t>(
+            triangles.size(), static_cast<size_t>(options.min_triangles),
+            static_cast<size_t>(options.max_triangles)));
+        h = std::max(h, std::sqrt(kTrianglesPerSurfaceVoxel * area / result.target_triangles));
+    }
     const double h_cap = std::sqrt(area * kBytesPerSurfaceVoxel / std::max(budget - kParentBytes, 0.1 * budget));
     if (h_cap > h) {
         h = h_cap;
         result.memory_capped = true;
     }
     const double half_thickness = 0.5 * options.min_thickness;  // voxels
-    const float exterior_band = static_cast<float>(std::max(3.0, std::ceil(half_thickness) + 2.0));
-    const float interior_band = 3.0f;
+    // Narrow bands, in voxels: the extracted level lies half_thickness outside the surface and
+    // volumeToMesh reads one voxel beyond it; the conversion's cost grows with the band width.
+    const float exterior_band = static_cast<float>(std::max(2.0, std::ceil(half_thickness + 1.0)));
+    const float interior_band = 2.0f;
 
     CancelInterrupter interrupter(progress);
     for (int attempt = 1; attempt <= kMaxAttempts; ++attempt) {

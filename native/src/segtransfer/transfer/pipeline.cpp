@@ -155,12 +155,24 @@ Progress sub_progress(const Progress& progress, double from, double to) {
         progress.cancel_token());
 }
 
+// What the rigid alignment sees: the mesh without its small separate pieces (eyes, buttons;
+// proxy.h find_pieces), which would move its frame and samples and can make it pick another
+// rotation. `storage` holds the copy when there are such pieces; otherwise `mesh` itself.
+const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& storage,
+                           std::vector<int>& kept) {
+    if (options.mode == "never") return mesh;
+    return body_without_small_pieces(find_pieces(mesh, options), mesh, storage, kept) ? storage : mesh;
+}
+
 }  // namespace
 
 std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progress& progress,
                                                Report& report) const {
     // On the input itself: the alignment and the nearest surface point need no closed surface.
-    const RigidAlignment alignment = nearest_source->align(target, progress, report);
+    Mesh body;
+    std::vector<int> kept;
+    const RigidAlignment alignment =
+        nearest_source->align(alignment_body(target, options.proxy, body, kept), progress, report);
     std::vector<int> labels = nearest_source->transfer(target, alignment, progress, report);
     relabel_small_pieces_of_input(target, options.proxy, labels, report);
     return labels;
@@ -182,8 +194,10 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     Report& report = result.report;
     const AutoOptions& ao = options.auto_method;
     const Progress align_progress = sub_progress(progress, 0.0, 0.15);
-    const std::vector<RigidAlignment> alignments =
-        nearest_source->align_candidates(target, align_progress, report);
+    Mesh body;
+    std::vector<int> kept;
+    const std::vector<RigidAlignment> alignments = nearest_source->align_candidates(
+        alignment_body(target, options.proxy, body, kept), align_progress, report);
     AutoCandidate rigid;
     rigid.triangle_labels = nearest_source->transfer(target, alignments.front(), align_progress, report);
     relabel_small_pieces_of_input(target, options.proxy, rigid.triangle_labels, report);
@@ -290,7 +304,17 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
         throw InputError("the source has no labelled faces");
-    impl_->nearest_source = std::make_unique<NearestSource>(source, tri_labels, options.align);
+    {
+        Mesh body;
+        std::vector<int> kept, body_labels;
+        const Mesh& aligned = alignment_body(source, options.proxy, body, kept);
+        for (int t : kept) body_labels.push_back(tri_labels[t]);
+        const bool body_labelled =
+            std::any_of(body_labels.begin(), body_labels.end(), [](int v) { return v >= 0; });
+        impl_->nearest_source = body_labelled
+            ? std::make_unique<NearestSource>(aligned, body_labels, options.align)
+            : std::make_unique<NearestSource>(source, tri_labels, options.align);
+    }
     impl_->triangle_labels = tri_labels;
     impl_->shares = part_area_shares(source, tri_labels);
     if (options.method != "nearest") {
