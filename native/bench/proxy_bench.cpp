@@ -13,6 +13,7 @@
 #include <benchmark/benchmark.h>
 
 #include <map>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -24,12 +25,14 @@ struct Input {
     std::vector<int> labels;
 };
 
-// The biped with one defect kind applied (Density and Quads leave it closed; see defects.h).
-const Input& input(fixtures::DefectKind kind, bool defective) {
-    static std::map<std::pair<int, bool>, Input> cache;
-    auto& slot = cache[{static_cast<int>(kind), defective}];
+// The biped (`faces` faces) with one defect kind applied (Density and Quads leave it closed;
+// see defects.h).
+const Input& input(fixtures::DefectKind kind, bool defective, int faces = 20000) {
+    static std::map<std::tuple<int, bool, int>, Input> cache;
+    auto& slot = cache[{static_cast<int>(kind), defective, faces}];
     if (slot.mesh.triangles.empty()) {
-        fixtures::ShapeParams p;  // 20k faces
+        fixtures::ShapeParams p;
+        p.target_faces = faces;
         const fixtures::Shape s = fixtures::make_shape(p);
         Mesh clean = fixtures::to_mesh(s);
         std::vector<int> tri = triangle_labels_from_polygons(clean, s.labels.ids);
@@ -75,10 +78,26 @@ void BM_ProxyVolumeForced20k(benchmark::State& state) {
     run(state, input(fixtures::DefectKind::All, false), o);
 }
 
+// The voxel of before the triangle aim: voxel_ratio x diagonal (1/200), ~55k proxy triangles.
+void BM_ProxyVolumeForcedFine20k(benchmark::State& state) {
+    ProxyOptions o;
+    o.mode = "volume";
+    o.max_triangles = 0;
+    run(state, input(fixtures::DefectKind::All, false), o);
+}
+// A small input gets a small proxy (about min_triangles).
+void BM_ProxyVolumeForced3k(benchmark::State& state) {
+    ProxyOptions o;
+    o.mode = "volume";
+    run(state, input(fixtures::DefectKind::All, false, 3000), o);
+}
+
 BENCHMARK(BM_ProxyCleanInput20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ProxyWeldedSeams20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ProxyVolumeAllDefects20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ProxyVolumeForced20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ProxyVolumeForcedFine20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ProxyVolumeForced3k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 }  // namespace
 }  // namespace segtransfer

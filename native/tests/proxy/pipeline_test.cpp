@@ -74,6 +74,29 @@ TEST(ProxyPipeline, NearestOnEveryDefectKindStaysWithinTwoPoints) {
     }
 }
 
+TEST(ProxyPipeline, SmallPiecesStayOutOfTheRigidAlignment) {
+    // The pieces defect only adds eyes and buttons: left out of the frame and the samples, the
+    // target (and a defective source) align exactly as the clean ones; with them the frame's
+    // centroid and radius move and the fit differs.
+    const Case source = make_case(0, 0.0);
+    const Case target = make_case(3, 0.2);
+    TransferOptions o;
+    o.method = "nearest";
+    o.intake.allow_non_manifold = true;
+    nlohmann::json clean, pieces, both, kept;
+    transfer_accuracy(source, target, o, &clean);
+    transfer_accuracy(source, defective(target, DefectKind::Pieces), o, &pieces);
+    transfer_accuracy(defective(source, DefectKind::Pieces), defective(target, DefectKind::Pieces), o, &both);
+    for (const auto* d : {&pieces, &both}) {
+        EXPECT_EQ((*d)["align"]["rotation_index"], clean["align"]["rotation_index"]);
+        EXPECT_DOUBLE_EQ((*d)["align"]["scale"].get<double>(), clean["align"]["scale"].get<double>());
+        EXPECT_DOUBLE_EQ((*d)["align"]["chamfer"].get<double>(), clean["align"]["chamfer"].get<double>());
+    }
+    o.proxy.small_piece_share = 0.0;  // nothing is small: the eyes and buttons are aligned too
+    transfer_accuracy(source, defective(target, DefectKind::Pieces), o, &kept);
+    EXPECT_NE(kept["align"]["scale"].get<double>(), clean["align"]["scale"].get<double>());
+}
+
 TEST(ProxyPipeline, SkeletonMethodRunsOnTheProxyOfAnOpenTarget) {
     const Case source = make_case(0, 0.0);
     const Case target = make_case(3, 0.2);
