@@ -64,7 +64,8 @@ def test_success_saves_the_result_and_writes_the_report(blend, tmp_path):
     bpy.ops.wm.open_mainfile(filepath=str(blend))
     s, t, o = (bpy.data.objects[n] for n in ("Source", "Target", "Other"))
     labels = parts_by_position(s)
-    expected, _ = native_labels(s, labels, [t, o], options=_preset("humanoid"))
+    expected, _ = native_labels(s, labels, [t, o],
+                                options={**_preset("humanoid"), "method": "nearest"})
     bpy.ops.wm.open_mainfile(filepath=str(out))
     for name, exp in zip(("Target", "Other"), expected):
         obj = bpy.data.objects[name]
