@@ -83,7 +83,10 @@ std::vector<int> triangle_pieces(int vertex_count, const std::vector<std::array<
 }
 
 // Welding: vertices whose positions round to the same cell are one. Returns the welded index of
-// every input vertex; `welded` receives the positions (first of each cell).
+// every input vertex; `welded` receives the positions (first of each cell). Welded vertices are
+// numbered in the order of their first input vertex, so an input without duplicates keeps its
+// vertex order (the analysis is not indifferent to it: the welded proxy of an input that only
+// gained small pieces must be the clean input, vertex for vertex).
 std::vector<int> weld_vertices(const Mesh& mesh, double cell, std::vector<Vec3>& welded) {
     const int n = mesh.vertex_count();
     std::vector<int> map(n);
@@ -110,6 +113,18 @@ std::vector<int> weld_vertices(const Mesh& mesh, double cell, std::vector<Vec3>&
         }
         map[keys[i].second] = static_cast<int>(welded.size()) - 1;
     }
+    std::vector<int> order(welded.size(), -1);  // sorted-cell index -> index by first input vertex
+    std::vector<Vec3> ordered;
+    ordered.reserve(welded.size());
+    for (int v = 0; v < n; ++v) {
+        int& o = order[map[v]];
+        if (o < 0) {
+            o = static_cast<int>(ordered.size());
+            ordered.push_back(welded[map[v]]);
+        }
+        map[v] = o;
+    }
+    welded = std::move(ordered);
     return map;
 }
 
@@ -330,20 +345,27 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
     std::vector<Vec3> welded;
     const std::vector<int> weld =
         weld_vertices(input, options.weld_tolerance * bounding_box_diagonal(input), welded);
+    // Vertices in welded order (the input's, see weld_vertices), only those the kept triangles use.
     Mesh body;
     std::vector<int> remap(welded.size(), -1);
-    for (int t = 0; t < input.triangle_count(); ++t) {
-        if (proxy.piece_small[proxy.input_piece[t]]) continue;
-        std::array<int, 3> f{};
+    auto kept_triangle = [&](int t, std::array<int, 3>& f) {
+        if (proxy.piece_small[proxy.input_piece[t]]) return false;
         for (int k = 0; k < 3; ++k) f[k] = weld[input.triangles[t][k]];
-        if (f[0] == f[1] || f[1] == f[2] || f[2] == f[0]) continue;
-        for (int& v : f) {
-            if (remap[v] < 0) {
-                remap[v] = body.vertex_count();
-                body.positions.push_back(welded[v]);
-            }
-            v = remap[v];
+        return f[0] != f[1] && f[1] != f[2] && f[2] != f[0];
+    };
+    std::array<int, 3> f{};
+    std::vector<char> used(welded.size(), 0);
+    for (int t = 0; t < input.triangle_count(); ++t)
+        if (kept_triangle(t, f))
+            for (int v : f) used[v] = 1;
+    for (size_t v = 0; v < welded.size(); ++v)
+        if (used[v]) {
+            remap[v] = body.vertex_count();
+            body.positions.push_back(welded[v]);
         }
+    for (int t = 0; t < input.triangle_count(); ++t) {
+        if (!kept_triangle(t, f)) continue;
+        for (int& v : f) v = remap[v];
         body.triangles.push_back(f);
         proxy.proxy_from_input.push_back(t);
     }
