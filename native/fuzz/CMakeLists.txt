@@ -9,7 +9,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SEGTRANSFER_FUZZ needs clang (CXX=clang++), found ${CMAKE_CXX_COMPILER_ID}")
 endif()
 
-foreach(stage core mesh eval align analysis skeleton correspond transfer)
+foreach(stage core mesh eval align analysis skeleton correspond proxy transfer)
   if(TARGET segtransfer_${stage})
     get_target_property(kind segtransfer_${stage} TYPE)
     if(NOT kind STREQUAL "INTERFACE_LIBRARY")
@@ -19,6 +19,15 @@ foreach(stage core mesh eval align analysis skeleton correspond transfer)
 endforeach()
 
 # fuzz_off, fuzz_obj and fuzz_ply are one source (fuzz_mesh_file.cpp) built per file extension.
+# Debian 12's oneTBB (2021.8) casts its 0x3 "rehash" marker to a node pointer while iterating a
+# concurrent_hash_map (uxlfoundation/oneTBB#908, #1601; fixed upstream by PR #959 / #1615);
+# OpenVDB's mesh_to_volume iterates one, so UBSan's alignment check stops fuzz_transfer inside
+# the proxy stage ("downcast of misaligned address 0x000000000003", docs/reliability.md). The
+# check stays on everywhere else.
+if(TARGET segtransfer_proxy AND SEGTRANSFER_SANITIZE)
+  target_compile_options(segtransfer_proxy PRIVATE -fno-sanitize=alignment)
+endif()
+
 set(harnesses intake off obj ply seg labels_txt transfer skeleton)
 set(mesh_file_harnesses off obj ply)
 add_custom_target(fuzz_all)

@@ -1,6 +1,7 @@
-// The whole transfer (the `nearest` pipeline) on small random meshes: a source with labels and
-// two targets, small sample counts so one input runs in milliseconds. Intake refusals are fine;
-// a target failing with error_kind "internal" is a finding.
+// The whole transfer on small random meshes, by every method the build knows (auto, nearest,
+// skeleton: drawn from the bytes): a source with labels and three targets, small sample counts
+// and a short correspondence time bound so one input runs in milliseconds. Intake refusals are
+// fine; a target failing with error_kind "internal" is a finding.
 #include "fuzz_common.h"
 #include "fuzz_soup.h"
 
@@ -14,6 +15,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     FuzzedDataProvider in(data, size);
     TransferOptions options;
     options.jobs = 1;
+    const std::vector<std::string> methods = transfer_methods();
+    options.method = methods[in.ConsumeIntegralInRange<std::size_t>(0, methods.size() - 1)];
+    options.correspond.max_seconds = 0.2;
     options.intake.allow_non_manifold = true;
     options.intake.drop_zero_area = in.ConsumeBool();
     options.align.samples = in.ConsumeIntegralInRange<int>(1, 120);
