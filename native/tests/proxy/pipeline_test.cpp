@@ -102,7 +102,7 @@ TEST(ProxyPipeline, SkeletonMethodRunsOnTheProxyOfAnOpenTarget) {
     const Case target = make_case(3, 0.2);
     TransferOptions o;
     o.method = "skeleton";
-    o.proxy.voxel_ratio = 0.01;  // a proxy of about the input's size keeps the test fast
+    // The default voxel aims at proxy.min_triangles here (a 3k-face input): a fast test.
     const Case open = defective(target, DefectKind::Hole);
     nlohmann::json data;
     const double acc = transfer_accuracy(source, open, o, &data);
@@ -114,11 +114,14 @@ TEST(ProxyPipeline, SkeletonMethodRunsOnTheProxyOfAnOpenTarget) {
     forced.proxy.mode = "volume";
     const double clean_volume = transfer_accuracy(source, target, forced);
     // The proxy itself costs the skeleton method nothing (measured: clean 0.867, the same target
-    // through the volume 0.868). The hole does: it takes a foot off (0.677), and the fan that
-    // closes it leaves a shorter leg whose skeleton matches worse. Not yet within the issue's
-    // 0.02 (docs/stages/proxy.md, "What falls short").
+    // through the volume 0.900, with the hole 0.876). At the old fixed voxel (1/200 of the
+    // diagonal, ~55k proxy triangles) the hole lost 0.19 (0.677); the proxy of about the input's
+    // size (10k triangles here) does not.
+    RecordProperty("clean", std::to_string(clean));
+    RecordProperty("clean_volume", std::to_string(clean_volume));
+    RecordProperty("hole", std::to_string(acc));
     EXPECT_GE(clean_volume, clean - 0.02);
-    EXPECT_GE(acc, clean - 0.25);
+    EXPECT_GE(acc, clean - 0.02);
 }
 
 }  // namespace
