@@ -54,12 +54,17 @@ double transfer_accuracy(const Case& source, const Case& target, const TransferO
     return label_accuracy(target.mesh, Labels{results[0].labels, source.labels.names}, target.labels);
 }
 
-TEST(ProxyPipeline, NearestOnEveryDefectKindStaysWithinTwoPoints) {
-    const Case source = make_case(0, 0.0);
-    const Case target = make_case(3, 0.2);
+TransferOptions nearest_options() {
     TransferOptions o;
     o.method = "nearest";
     o.intake.allow_non_manifold = true;
+    return o;
+}
+
+TEST(ProxyPipeline, NearestOnEveryDefectKindStaysWithinTwoPoints) {
+    const Case source = make_case(0, 0.0);
+    const Case target = make_case(3, 0.2);
+    const TransferOptions o = nearest_options();
     const double clean = transfer_accuracy(source, target, o);
     EXPECT_GT(clean, 0.8);
     for (DefectKind kind : fixtures::defect_kinds()) {
@@ -80,9 +85,7 @@ TEST(ProxyPipeline, SmallPiecesStayOutOfTheRigidAlignment) {
     // centroid and radius move and the fit differs.
     const Case source = make_case(0, 0.0);
     const Case target = make_case(3, 0.2);
-    TransferOptions o;
-    o.method = "nearest";
-    o.intake.allow_non_manifold = true;
+    TransferOptions o = nearest_options();
     nlohmann::json clean, pieces, both, kept;
     transfer_accuracy(source, target, o, &clean);
     transfer_accuracy(source, defective(target, DefectKind::Pieces), o, &pieces);
