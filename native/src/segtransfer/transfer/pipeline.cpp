@@ -198,6 +198,14 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     std::vector<int> kept;
     const std::vector<RigidAlignment> alignments = nearest_source->align_candidates(
         alignment_body(target, options.proxy, body, kept), align_progress, report);
+    // The plausibility of the part areas is judged on the body too: the small pieces only
+    // repeat the part of the body around them.
+    auto body_shares = [&](const std::vector<int>& labels) {
+        if (kept.empty()) return part_area_shares(target, labels);
+        std::vector<int> sub(kept.size());
+        for (size_t i = 0; i < kept.size(); ++i) sub[i] = labels[kept[i]];
+        return part_area_shares(body, sub);
+    };
     AutoCandidate rigid;
     rigid.triangle_labels = nearest_source->transfer(target, alignments.front(), align_progress, report);
     relabel_small_pieces_of_input(target, options.proxy, rigid.triangle_labels, report);
@@ -210,8 +218,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         const auto& d = report.data()["skeleton_transfer"];
         const double nodes = d.value("target_nodes", 0.0);
         skel.matched_share = nodes > 0 ? d.value("target_nodes_matched", 0.0) / nodes : 0.0;
-        skel.share_distance =
-            share_distance(part_area_shares(target, skel.triangle_labels), shares);
+        skel.share_distance = share_distance(body_shares(skel.triangle_labels), shares);
     } catch (const CancelledError&) {
         throw;
     } catch (const std::bad_alloc&) {
@@ -251,7 +258,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         result.alternatives["nearest_guided"] =
             polygon_labels_from_triangles(target, rigid.triangle_labels);
     }
-    rigid.share_distance = share_distance(part_area_shares(target, rigid.triangle_labels), shares);
+    rigid.share_distance = share_distance(body_shares(rigid.triangle_labels), shares);
     if (skel.ok)
         skel.agreement = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
     AutoChoice choice = choose_auto(rigid, skel, ao);
@@ -314,9 +321,10 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         impl_->nearest_source = body_labelled
             ? std::make_unique<NearestSource>(aligned, body_labels, options.align)
             : std::make_unique<NearestSource>(source, tri_labels, options.align);
+        impl_->shares = body_labelled ? part_area_shares(aligned, body_labels)
+                                      : part_area_shares(source, tri_labels);
     }
     impl_->triangle_labels = tri_labels;
-    impl_->shares = part_area_shares(source, tri_labels);
     if (options.method != "nearest") {
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
