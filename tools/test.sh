@@ -32,14 +32,14 @@ else
 fi
 
 echo "== Fuzzing (build/fuzz: clang, libFuzzer + ASan/UBSan, bounded; native/fuzz)"
-fuzz_seconds=$([ "${CI:-}" = true ] && echo 20 || echo 5)  # 7 harnesses; longer runs: docs/reliability.md
+fuzz_seconds=$([ "${CI:-}" = true ] && echo 20 || echo 5)  # 8 harnesses; longer runs: docs/reliability.md
 if { [ -f build/fuzz/build.ninja ] \
      || CC=clang CXX=clang++ /usr/bin/cmake -S . -B build/fuzz -G Ninja \
           -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DSEGTRANSFER_FUZZ=ON -DSEGTRANSFER_SANITIZE=ON \
           -DSEGTRANSFER_PYTHON=OFF -DSEGTRANSFER_TESTS=OFF -DSEGTRANSFER_BENCH=OFF >/dev/null; } \
    && /usr/bin/cmake --build build/fuzz -j2 --target fuzz_all >build/fuzz/build.log 2>&1; then
   mkdir -p build/fuzz/findings
-  for h in intake off obj ply seg labels_txt transfer; do
+  for h in intake off obj ply seg labels_txt transfer skeleton; do
     mkdir -p "build/fuzz/corpus/$h"
     if ! build/fuzz/bin/fuzz_$h "build/fuzz/corpus/$h" "native/fuzz/corpus/$h" \
          -max_total_time=$fuzz_seconds -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \

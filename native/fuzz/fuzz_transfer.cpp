@@ -18,6 +18,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::vector<std::string> methods = transfer_methods();
     options.method = methods[in.ConsumeIntegralInRange<std::size_t>(0, methods.size() - 1)];
     options.correspond.max_seconds = 0.2;
+    // The volume proxy of a tiny soup would otherwise be a full-size mesh (thousands of
+    // triangles analysed per input): keep it as small as the options allow.
+    options.proxy.min_triangles = 100;
+    options.proxy.max_triangles = in.ConsumeIntegralInRange<int>(100, 1500);
     options.intake.allow_non_manifold = true;
     options.intake.drop_zero_area = in.ConsumeBool();
     options.align.samples = in.ConsumeIntegralInRange<int>(1, 120);

@@ -67,7 +67,10 @@ struct Plane {
 
 class Tracer {
 public:
-    Tracer(const Mesh& mesh, const MeshTopology& topo) : mesh_(mesh), topo_(topo) {}
+    // `longest_contour`: no planar contour is longer (it crosses each triangle at most once, so
+    // the sum of the triangles' longest edges bounds it); the widening search stops there.
+    Tracer(const Mesh& mesh, const MeshTopology& topo, double longest_contour)
+        : mesh_(mesh), topo_(topo), longest_contour_(longest_contour) {}
 
     // Starts a walk for every ring triangle of v whose edge opposite v the plane cuts.
     void start(int v, const Plane& plane, int direction, std::vector<Walk>& walks) const {
@@ -224,6 +227,14 @@ public:
             }
             if (!running || best.perimeter <= limit || give_up_after <= limit) break;
             limit *= 1.2;
+            // Walks that no contour length can close (degenerate or non-finite geometry) end
+            // here instead of widening for ever.
+            if (!(limit <= 1.2 * longest_contour_)) {
+                for (Walk& w : walks)
+                    if (w.status == Walk::Running) w.status = Walk::Dead;
+                bound_hit_ = true;
+                break;
+            }
         }
         // Trace the winning plane again, measuring its depth and inscribed disc.
         if (best.direction >= 0) {
@@ -254,14 +265,25 @@ public:
 private:
     const Mesh& mesh_;
     const MeshTopology& topo_;
+    double longest_contour_;
 };
+
+// The sum of the triangles' longest edges: no planar contour is longer.
+double longest_contour_bound(const Mesh& mesh) {
+    double sum = 0.0;
+    for (const auto& f : mesh.triangles) {
+        const Vec3 &a = mesh.positions[f[0]], &b = mesh.positions[f[1]], &c = mesh.positions[f[2]];
+        sum += std::max({(a - b).norm(), (b - c).norm(), (c - a).norm()});
+    }
+    return sum;
+}
 
 }  // namespace
 
 SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, const Vec3& plane_normal,
                          double give_up_after) {
     SliceContour out;
-    Tracer tracer(mesh, topo);
+    Tracer tracer(mesh, topo, longest_contour_bound(mesh));
     std::vector<Walk> walks;
     const std::vector<Plane> planes{{plane_normal, topo.vertex_normals[v].cross(plane_normal)}};
     const auto best = tracer.shortest(v, planes, give_up_after, walks);
@@ -378,6 +400,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
         sn[i] = std::sin(M_PI * i / directions);
     }
 
+    const double longest_contour = longest_contour_bound(mesh);
     std::atomic<long> bound_hits{0};
     std::atomic<long> total_steps{0};
     tbb::parallel_for(tbb::blocked_range<int>(0, nv, 256), [&](const tbb::blocked_range<int>& r) {
@@ -386,7 +409,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
             cancelled = true;
             return;
         }
-        Tracer tracer(mesh, topo);
+        Tracer tracer(mesh, topo, longest_contour);
         std::vector<Walk> walks;
         std::vector<Plane> planes(directions);
         long steps = 0;
