@@ -28,7 +28,8 @@ from addon.core import parts as P
 sys.path.insert(0, str(ROOT / "tools"))
 import make_corpus  # noqa: E402
 
-CORPUS = ROOT / "native" / "tests" / "corpus"
+CORPUS = make_corpus.ensure()  # generated into build/corpus, not committed
+
 MANIFEST = json.loads((CORPUS / "manifest.json").read_text())
 ENTRIES = [e for e in MANIFEST["entries"] if e["blender"] != "skip"]
 ERRORS = {"io": "IoError", "input": "InputError"}

@@ -6,11 +6,15 @@ have everywhere (C++ intake + transfer, the CLI, the Python module, the Blender 
 ``"expect": "error"`` with the error kind and a regex of the message naming the problem, or
 ``"expect": "ok"`` with the warning codes the mesh intake and the transfer must report.
 
-Deterministic, standard library only (Blender's Python can import it too). Re-run it after
-editing; the tests read the committed files, and test_corpus.py checks they are current:
+Deterministic, standard library only (Blender's Python can import it too). The corpus is not
+committed: it is generated at test time into build/ (CMake writes <build>/corpus for the C++
+tests, the Python and Blender tests call ensure(), which writes build/corpus). Every mesh and
+label file in it is made here from the project's own generated blobs; nothing comes from the
+benchmark.
 
-    python3 tools/make_corpus.py            # rewrite the corpus
-    python3 tools/make_corpus.py --check    # exit 1 if the committed files differ
+    python3 tools/make_corpus.py                 # write build/corpus
+    python3 tools/make_corpus.py --out DIR       # write it elsewhere
+    python3 tools/make_corpus.py --check         # exit 1 if build/corpus is not current
 """
 
 from __future__ import annotations
@@ -24,7 +28,7 @@ import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-CORPUS = ROOT / "native" / "tests" / "corpus"
+CORPUS = ROOT / "build" / "corpus"
 
 # --------------------------------------------------------------------------------------------
 # Geometry (polygon soups: positions, list of polygons)
@@ -640,8 +644,9 @@ def main(argv=None):
                  if not (args.out / k).is_file() or (args.out / k).read_bytes() != v]
         extra = [str(p.relative_to(args.out)) for p in (args.out / "files").glob("*")
                  if "files/" + p.name not in wanted]
-        for k in stale + extra:
-            print(f"corpus out of date: {k}", file=sys.stderr)
+        if (args.out / "manifest.json").is_file():  # a missing corpus is simply not written yet
+            for k in stale + extra:
+                print(f"corpus out of date: {k}", file=sys.stderr)
         return 1 if stale or extra else 0
     (args.out / "files").mkdir(parents=True, exist_ok=True)
     for p in (args.out / "files").glob("*"):
@@ -651,6 +656,13 @@ def main(argv=None):
         (args.out / k).write_bytes(v)
     print(f"{len(manifest['entries'])} entries, {len(files)} files in {args.out}")
     return 0
+
+
+def ensure(out: Path = CORPUS) -> Path:
+    """Writes the corpus to `out` unless it is already current; returns `out`."""
+    if main(["--check", "--out", str(out)]) != 0:
+        main(["--out", str(out)])
+    return out
 
 
 if __name__ == "__main__":

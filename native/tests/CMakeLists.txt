@@ -22,6 +22,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fixtures/shapes_main.cpp)
   set_target_properties(segtransfer_shapes PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
 
+# The bad-input corpus is generated (tools/make_corpus.py, standard-library Python), not committed.
+find_program(SEGTRANSFER_PYTHON3 NAMES python3 REQUIRED)
+add_custom_command(
+  OUTPUT ${CMAKE_BINARY_DIR}/corpus/manifest.json
+  COMMAND ${SEGTRANSFER_PYTHON3} ${CMAKE_SOURCE_DIR}/tools/make_corpus.py --out ${CMAKE_BINARY_DIR}/corpus
+  DEPENDS ${CMAKE_SOURCE_DIR}/tools/make_corpus.py
+  COMMENT "Generating the bad-input corpus")
+add_custom_target(segtransfer_corpus DEPENDS ${CMAKE_BINARY_DIR}/corpus/manifest.json)
+
 set(SEGTRANSFER_PSB_DIR "${CMAKE_SOURCE_DIR}/../shared/psb" CACHE PATH "Benchmark archives")
 file(GLOB stage_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${stage_dirs})
@@ -34,6 +43,7 @@ foreach(dir ${stage_dirs})
       target_link_libraries(test_${stage} PRIVATE segtransfer_fixtures GTest::gtest_main)
       target_compile_definitions(test_${stage} PRIVATE
         SEGTRANSFER_SOURCE_DIR="${CMAKE_SOURCE_DIR}" SEGTRANSFER_BINARY_DIR="${CMAKE_BINARY_DIR}")
+      add_dependencies(test_${stage} segtransfer_corpus)
       gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${stage})
     endif()
   endif()

@@ -26,9 +26,10 @@ from conftest import NAMES, blob, rotation_matrix
 import segtransfer
 
 ROOT = Path(__file__).resolve().parents[3]
-CORPUS = ROOT / "native" / "tests" / "corpus"
 sys.path.insert(0, str(ROOT / "tools"))
 import make_corpus  # noqa: E402
+
+CORPUS = make_corpus.ensure()  # generated into build/corpus, not committed
 
 MANIFEST = json.loads((CORPUS / "manifest.json").read_text())
 ENTRIES = [e for e in MANIFEST["entries"]

@@ -1,4 +1,4 @@
-// The bad-input corpus (native/tests/corpus/manifest.json, written by tools/make_corpus.py)
+// The bad-input corpus (<build>/corpus/manifest.json, written by tools/make_corpus.py)
 // through file reading, intake and the whole transfer: each entry gets exactly its expected
 // outcome, an error of the expected kind whose message names the problem, or a result with the
 // expected warning codes. One test per entry; run under ASan + UBSan by tools/test.sh.
@@ -24,7 +24,8 @@
 namespace segtransfer {
 namespace {
 
-const std::string kCorpus = std::string(SEGTRANSFER_SOURCE_DIR) + "/native/tests/corpus/";
+// Generated at build time by tools/make_corpus.py (native/tests/CMakeLists.txt), not committed.
+const std::string kCorpus = std::string(SEGTRANSFER_BINARY_DIR) + "/corpus/";
 
 // Codes a stage may add beyond the manifest's: an iteration bound that was hit is reported
 // (issue 14, bounded work) but depends on the alignment's tuning, not on the hostile input.
