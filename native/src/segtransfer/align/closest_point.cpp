@@ -1,3 +1,4 @@
+#include "segtransfer/align/embree_scene.h"
 #include "segtransfer/align/internal.h"
 #include "segtransfer/align/nearest.h"
 #include "segtransfer/core/errors.h"
@@ -8,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 namespace segtransfer {
@@ -64,15 +66,8 @@ struct SurfaceIndex::Impl {
     const std::vector<Vec3>* positions = nullptr;
     const std::vector<std::array<int, 3>>* triangles = nullptr;
     std::vector<int> ids;  // Embree primID -> mesh triangle
-    Vec3 origin = Vec3::Zero();
     float slack = 0.0f;  // covers float rounding of the BVH coordinates
-    RTCDevice device = nullptr;
-    RTCScene scene = nullptr;
-
-    ~Impl() {
-        if (scene) rtcReleaseScene(scene);
-        if (device) rtcReleaseDevice(device);
-    }
+    std::unique_ptr<EmbreeScene> embree;
 
     Hit brute_force(const Vec3& p) const {
         Hit hit;
@@ -113,12 +108,6 @@ bool closest_point_callback(RTCPointQueryFunctionArguments* args) {
     return false;
 }
 
-void throw_on_embree_error(RTCDevice device, const char* what) {
-    const RTCError error = rtcGetDeviceError(device);
-    if (error != RTC_ERROR_NONE)
-        throw Error(std::string("Embree failed to ") + what + " (error " +
-                    std::to_string(static_cast<int>(error)) + ")");
-}
 
 }  // namespace
 
@@ -132,35 +121,11 @@ SurfaceIndex::SurfaceIndex(const std::vector<Vec3>& positions,
     m.triangles = &triangles;
     m.ids = std::move(triangle_ids);
 
-    // Embree works in float: store coordinates relative to the bounding-box centre, keep the
-    // exact closest-point arithmetic in double on the original positions.
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const Vec3& p : positions) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    }
-    m.origin = 0.5 * (lo + hi);
-    m.slack = static_cast<float>(1e-6 * (hi - lo).norm());
-
-    m.device = rtcNewDevice(nullptr);
-    if (!m.device) throw Error("Embree device could not be created");
-    m.scene = rtcNewScene(m.device);
-    RTCGeometry geometry = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        positions.size()));
-    for (std::size_t v = 0; v < positions.size(); ++v)
-        for (int d = 0; d < 3; ++d)
-            vertices[3 * v + d] = static_cast<float>(positions[v][d] - m.origin[d]);
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.ids.size()));
-    for (std::size_t i = 0; i < m.ids.size(); ++i)
-        for (int k = 0; k < 3; ++k) indices[3 * i + k] = static_cast<unsigned>(triangles[m.ids[i]][k]);
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(m.scene, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(m.scene);
-    throw_on_embree_error(m.device, "build the closest-point structure");
+    // Embree works in float (coordinates relative to the bounding-box centre); the exact
+    // closest-point arithmetic stays in double on the original positions.
+    m.embree = std::make_unique<EmbreeScene>(positions, triangles, &m.ids,
+                                             "build the closest-point structure");
+    m.slack = static_cast<float>(1e-6 * m.embree->diagonal());
 }
 
 SurfaceIndex::~SurfaceIndex() = default;
@@ -178,7 +143,7 @@ SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& p, int hint) const {
         radius = static_cast<float>((q - p).norm()) * (1.0f + 1e-6f) + impl_->slack;
     }
     RTCPointQuery query;
-    const Vec3 local = p - impl_->origin;
+    const Vec3 local = p - impl_->embree->origin();
     query.x = static_cast<float>(local.x());
     query.y = static_cast<float>(local.y());
     query.z = static_cast<float>(local.z());
@@ -186,7 +151,7 @@ SurfaceIndex::Hit SurfaceIndex::closest(const Vec3& p, int hint) const {
     query.radius = radius;
     RTCPointQueryContext context;
     rtcInitPointQueryContext(&context);
-    rtcPointQuery(impl_->scene, &query, &context, closest_point_callback, &state);
+    rtcPointQuery(impl_->embree->scene(), &query, &context, closest_point_callback, &state);
     // Embree leaves out primitives it considers invalid (non-finite vertices); fall back to
     // the exact scan rather than return nothing.
     if (state.hit.triangle < 0) return impl_->brute_force(p);

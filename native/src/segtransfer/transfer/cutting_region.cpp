@@ -1,5 +1,6 @@
 #include "segtransfer/transfer/cutting_region.h"
 
+#include "segtransfer/align/embree_scene.h"
 #include "segtransfer/core/errors.h"
 
 #include <Eigen/Geometry>
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <queue>
 #include <string>
 #include <unordered_map>
@@ -22,13 +24,7 @@ struct RayMesh::Impl {
     const Mesh* mesh = nullptr;
     const MeshTopology* topology = nullptr;
     std::vector<Vec3> centroids;
-    Vec3 origin = Vec3::Zero();
-    RTCDevice device = nullptr;
-    RTCScene scene = nullptr;
-    ~Impl() {
-        if (scene) rtcReleaseScene(scene);
-        if (device) rtcReleaseDevice(device);
-    }
+    std::unique_ptr<EmbreeScene> embree;
 };
 
 RayMesh::RayMesh(const Mesh& mesh, const MeshTopology& topology) : impl_(std::make_unique<Impl>()) {
@@ -38,33 +34,8 @@ RayMesh::RayMesh(const Mesh& mesh, const MeshTopology& topology) : impl_(std::ma
     m.centroids.resize(mesh.triangles.size());
     for (int t = 0; t < mesh.triangle_count(); ++t) m.centroids[t] = triangle_centroid(mesh, t);
     if (mesh.triangles.empty()) throw InputError("a cutting region needs a mesh with triangles");
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const Vec3& p : mesh.positions) {
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
-    }
-    m.origin = 0.5 * (lo + hi);
-    m.device = rtcNewDevice(nullptr);
-    if (!m.device) throw Error("Embree device could not be created");
-    m.scene = rtcNewScene(m.device);
-    RTCGeometry geometry = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float),
-        mesh.positions.size()));
-    for (std::size_t v = 0; v < mesh.positions.size(); ++v)
-        for (int d = 0; d < 3; ++d)
-            vertices[3 * v + d] = static_cast<float>(mesh.positions[v][d] - m.origin[d]);
-    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned),
-        mesh.triangles.size()));
-    for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
-        for (int k = 0; k < 3; ++k) indices[3 * t + k] = static_cast<unsigned>(mesh.triangles[t][k]);
-    rtcCommitGeometry(geometry);
-    rtcAttachGeometry(m.scene, geometry);
-    rtcReleaseGeometry(geometry);
-    rtcCommitScene(m.scene);
-    if (rtcGetDeviceError(m.device) != RTC_ERROR_NONE)
-        throw Error("Embree failed to build the ray-casting structure of a cutting region");
+    m.embree = std::make_unique<EmbreeScene>(mesh.positions, mesh.triangles, nullptr,
+                                             "build the ray-casting structure of a cutting region");
 }
 
 RayMesh::~RayMesh() = default;
@@ -82,7 +53,7 @@ Vec3 any_unit_orthogonal(const Vec3& x) {
 
 RayMesh::Hit cast_once(const RayMesh::Impl& m, const Vec3& origin, const Vec3& d, double max_distance) {
     RayMesh::Hit hit;
-    const Vec3 o = origin - m.origin;
+    const Vec3 o = origin - m.embree->origin();
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh;
@@ -99,7 +70,7 @@ RayMesh::Hit cast_once(const RayMesh::Impl& m, const Vec3& origin, const Vec3& d
     rh.ray.time = 0.0f;
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(m.scene, &context, &rh);
+    rtcIntersect1(m.embree->scene(), &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
     hit.triangle = static_cast<int>(rh.hit.primID);
     hit.distance = rh.ray.tfar;
