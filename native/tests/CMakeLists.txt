@@ -48,3 +48,13 @@ foreach(dir ${stage_dirs})
     endif()
   endif()
 endforeach()
+
+# The corpus entries marked slow (the 1M-face target) skip unless SEGTRANSFER_SLOW is set; this
+# test runs them, under the label `slow` (tools/test.sh runs `ctest -LE slow`; run it with
+# `ctest -L slow`).
+if(TARGET test_reliability)
+  add_test(NAME reliability.slow_corpus_entries
+           COMMAND test_reliability --gtest_filter=*one_million_faces*)
+  set_tests_properties(reliability.slow_corpus_entries PROPERTIES
+    LABELS "reliability;slow" ENVIRONMENT SEGTRANSFER_SLOW=1 TIMEOUT 900)
+endif()

@@ -7,9 +7,11 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 using namespace segtransfer;
 namespace fx = segtransfer::fixtures;
@@ -180,6 +182,34 @@ TEST(IntakeTriangulate, Star200GonTilesExactly) {
     EXPECT_GT(fx::planar_polygon_area(star), 0);
     expect_tiles_polygon(star);
 }
+
+// Ear tests look only at the non-convex corners near the ear (a grid): a large star, many of
+// whose corners are non-convex, and a large convex polygon still tile exactly.
+TEST(IntakeTriangulate, Star20000GonTilesExactly) {
+    expect_tiles_polygon(fx::nonconvex_ngon(20000));
+    // its 20,000 long edges side by side exceed the crossing check's budget: said, not hidden
+    Report report;
+    (void)intake(fx::nonconvex_ngon(20000), report);
+    EXPECT_TRUE(report.has("polygon_crossing_unchecked"));
+    EXPECT_FALSE(report.has("polygon_not_simple"));
+    Report small;
+    (void)intake(fx::nonconvex_ngon(200), small);
+    EXPECT_FALSE(small.has("polygon_crossing_unchecked"));
+}
+
+TEST(IntakeTriangulate, Convex20000GonTilesExactly) {
+    PolygonSoup circle;
+    const int n = 20000;
+    for (int i = 0; i < n; ++i)
+        circle.positions.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0);
+    circle.sizes = {n};
+    for (int i = 0; i < n; ++i) circle.indices.push_back(i);
+    expect_tiles_polygon(circle);
+}
+
+// A comb of 2,000 teeth: long thin ears next to runs of collinear corners, and a polygon box
+// far wider than tall (the grid must not put every corner in one row of cells).
+TEST(IntakeTriangulate, Comb2000TeethTilesExactly) { expect_tiles_polygon(fx::comb_polygon(2000)); }
 
 TEST(IntakeTriangulate, Comb201GonWithCollinearRunsTilesExactly) {
     const PolygonSoup comb = fx::comb_polygon(33);
@@ -368,6 +398,30 @@ TEST(IntakeWarnings, SelfIntersectingPolygonIsNotSimple) {
     Report bowtie_report;
     (void)intake(bowtie, bowtie_report);
     EXPECT_TRUE(bowtie_report.has("polygon_not_simple"));
+}
+
+// A self-intersecting star {n/k} of many corners: every full turn without an ear costs
+// O(corners), so past a budget the rest is fanned. Still n - 2 triangles using every corner,
+// flagged, and each triangle made of three distinct corners.
+TEST(IntakeWarnings, LargeSelfIntersectingPolygonStillGivesAllTriangles) {
+    PolygonSoup star;
+    const int n = 4001;  // {4001/1000}: the boundary winds 1000 times around the centre
+    for (int i = 0; i < n; ++i) {
+        const double a = 2 * M_PI * (static_cast<long>(i) * 1000 % n) / n;
+        star.positions.emplace_back(std::cos(a), std::sin(a), 0);
+    }
+    star.sizes = {n};
+    for (int i = 0; i < n; ++i) star.indices.push_back(i);
+    Report report;
+    const Mesh mesh = intake(star, report);
+    ASSERT_EQ(mesh.triangle_count(), n - 2);
+    EXPECT_TRUE(report.has("polygon_not_simple"));
+    std::vector<char> used(n, 0);
+    for (const auto& f : mesh.triangles) {
+        EXPECT_TRUE(f[0] != f[1] && f[1] != f[2] && f[0] != f[2]);
+        for (int v : f) used[v] = 1;
+    }
+    EXPECT_EQ(std::count(used.begin(), used.end(), 1), n);
 }
 
 TEST(IntakeWarnings, SimplePolygonsAreNotFlagged) {

@@ -107,6 +107,33 @@ TEST(Proxy, ClosedSphereNeedsNoProxy) {
     EXPECT_EQ(proxy_labels_from_input(p, sphere, labels), labels);
 }
 
+// A dense closed input takes the volume proxy too (the skeleton analysis grows faster than
+// linearly in the triangles), aimed at max_triangles; labels still round-trip.
+TEST(Proxy, DenseClosedInputGetsACoarserVolumeProxy) {
+    const Labelled b = biped(8000);
+    ProxyOptions o;
+    o.dense_triangles = 5000;
+    o.min_triangles = 1000;
+    o.max_triangles = 3000;
+    Report report;
+    const Proxy p = make_proxy(b.mesh, o, Progress(), report);
+    ASSERT_TRUE(p.used);
+    EXPECT_EQ(p.path, "volume");
+    EXPECT_NE(p.reason.find("more than proxy.dense_triangles (5000)"), std::string::npos) << p.reason;
+    EXPECT_LT(p.mesh.triangle_count(), 0.6 * b.mesh.triangle_count());
+    const std::vector<int> back =
+        input_labels_from_proxy(p, b.mesh, proxy_labels_from_input(p, b.mesh, b.tri));
+    int same = 0;
+    for (size_t t = 0; t < back.size(); ++t) same += back[t] == b.tri[t];
+    EXPECT_GT(same, 0.95 * b.mesh.triangle_count());
+    // at or below the threshold, and with 0, the input itself
+    for (int dense : {0, b.mesh.triangle_count()}) {
+        o.dense_triangles = dense;
+        Report r;
+        EXPECT_EQ(make_proxy(b.mesh, o, Progress(), r).path, "input") << dense;
+    }
+}
+
 TEST(Proxy, CapsuleWithHoleGetsClosedVolumeProxy) {
     const Mesh capsule = test::capsule(0.3, 0.7, 32);
     Mesh open = capsule;

@@ -328,6 +328,8 @@ Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Repo
 
     WarningSink dropped(report, "zero_area_face_dropped", "zero-area faces dropped");
     WarningSink fallback(report, "polygon_not_simple", "polygons triangulated by the fallback");
+    WarningSink unchecked(report, "polygon_crossing_unchecked",
+                          "polygons not fully checked for crossing edges");
     std::vector<int> scratch;
     std::size_t at = 0;
     for (int f = 0; f < nf; ++f) {
@@ -354,11 +356,17 @@ Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Repo
             continue;
         }
         if (n > 3) mesh.stats.is_triangle_input = false;
-        if (!triangulate_polygon(soup.positions, c, n, mesh.triangles))
+        bool crossing_unchecked = false;
+        if (!triangulate_polygon(soup.positions, c, n, mesh.triangles, &crossing_unchecked))
             fallback.add("face " + std::to_string(f) + " (" + std::to_string(n) +
                              " corners) is not a simple polygon in its best-fit plane; its "
                              "triangles may overlap",
                          "face " + std::to_string(f));
+        else if (crossing_unchecked)
+            unchecked.add("face " + std::to_string(f) + " (" + std::to_string(n) +
+                              " corners) has too many long edges side by side to check them all "
+                              "for crossings; it was triangulated as a simple polygon",
+                          "face " + std::to_string(f));
         mesh.triangle_polygon.resize(mesh.triangles.size(), f);
     }
     if (at != soup.indices.size())
@@ -366,6 +374,7 @@ Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Repo
                          std::to_string(soup.indices.size()) + " indices");
     dropped.finish();
     fallback.finish();
+    unchecked.finish();
     if (mesh.triangles.empty())
         throw InputError("mesh has no faces left (all " + std::to_string(nf) +
                          " faces have zero area)");

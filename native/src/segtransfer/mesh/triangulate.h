@@ -18,8 +18,13 @@ Vec3 polygon_normal(const std::vector<Vec3>& positions, const int* corners, int 
 //! the polygon. Collinear corners are kept (no T-junctions) but never made the tip of a
 //! zero-area ear while a proper ear exists. Returns false when the polygon is not simple in its
 //! best-fit plane (self-intersecting, or too far from planar) and a fallback was used: the
-//! triangles still use every corner and number n - 2, but some may overlap.
+//! triangles still use every corner and number n - 2, but some may overlap. Work is about
+//! linear in n: ear tests look only at nearby non-convex corners (a 2-d tree), and the check
+//! for crossing edges stops after a budget linear in n; when it did (only star-like polygons of
+//! thousands of corners), `*crossing_unchecked` is set and a polygon that is not simple may
+//! return true.
 bool triangulate_polygon(const std::vector<Vec3>& positions, const int* corners, int n,
-                         std::vector<std::array<int, 3>>& out);
+                         std::vector<std::array<int, 3>>& out,
+                         bool* crossing_unchecked = nullptr);
 
 }  // namespace segtransfer

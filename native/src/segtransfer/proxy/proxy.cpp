@@ -336,7 +336,11 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
         proxy.reason = "proxy.mode is \"never\"" + (clean ? std::string() : " (the input has " + found + ")");
         return finish();
     }
-    if (clean && options.mode == "auto") {
+    const bool dense = options.dense_triangles > 0 && input.triangle_count() > options.dense_triangles;
+    const std::string dense_why = "the input has " + std::to_string(input.triangle_count()) +
+                                  " triangles, more than proxy.dense_triangles (" +
+                                  std::to_string(options.dense_triangles) + ")";
+    if (clean && options.mode == "auto" && !dense) {
         proxy.reason = "the input is one closed manifold piece";
         return finish();
     }
@@ -381,7 +385,7 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
     const bool welded_clean = body_pieces == 1 && welded_defects.boundary_edges == 0 &&
                               welded_defects.nonmanifold_edges == 0 &&
                               welded_defects.nonmanifold_vertices == 0;
-    if (welded_clean && options.mode == "auto") {
+    if (welded_clean && options.mode == "auto" && !dense) {
         proxy.used = true;
         proxy.path = "welded";
         proxy.reason = "the input has " + found + "; welded" + (small.empty() ? "" : " with " + small) +
@@ -409,6 +413,8 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
     std::ostringstream why;
     if (options.mode == "volume")
         why << "proxy.mode is \"volume\"" << (clean ? "" : " (the input has " + found + ")");
+    else if (dense && (clean || welded_clean))
+        why << dense_why << (clean ? "" : " (and " + found + ")");
     else
         why << "the input has " << found << "; welded" << (small.empty() ? "" : " with " + small)
             << " it is still not one closed manifold piece ("
