@@ -6,13 +6,13 @@ namespace segtransfer::cli {
 
 std::string defect_choices() {
     std::string out;
-    for (const auto kind : fixtures::defect_kinds())
+    for (const auto kind : fixtures::every_defect_kind())
         out += (out.empty() ? "" : ", ") + std::string(fixtures::defect_name(kind));
     return out;
 }
 
 bool is_defect_name(const std::string& name) {
-    for (const auto kind : fixtures::defect_kinds())
+    for (const auto kind : fixtures::every_defect_kind())
         if (name == fixtures::defect_name(kind)) return true;
     return false;
 }

@@ -10,6 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <set>
+#include <utility>
+
 namespace segtransfer {
 namespace {
 
@@ -107,10 +112,60 @@ TEST(Defects, DeterministicAndNamed) {
     other.seed = 7;
     EXPECT_NE(fixtures::make_defective(c.mesh, c.tri, DefectKind::All, other).soup.positions.size(),
               0u);
-    for (DefectKind k : fixtures::defect_kinds())
+    for (DefectKind k : fixtures::every_defect_kind())
         EXPECT_EQ(fixtures::parse_defect(fixtures::defect_name(k)), k);
     EXPECT_THROW(fixtures::parse_defect("dents"), InputError);
     EXPECT_THROW(fixtures::make_defective(c.mesh, {1, 2}, DefectKind::Hole), InputError);
+}
+
+// The triangles of a mesh as oriented position triples (rotated to start at the smallest
+// position), each with its label: what a renumbering must not change.
+std::multiset<std::pair<std::array<std::array<double, 3>, 3>, int>> labelled_triangles(
+    const Mesh& m, const std::vector<int>& tri) {
+    std::multiset<std::pair<std::array<std::array<double, 3>, 3>, int>> out;
+    for (int t = 0; t < m.triangle_count(); ++t) {
+        std::array<std::array<double, 3>, 3> c;
+        for (int k = 0; k < 3; ++k) {
+            const Vec3& p = m.positions[m.triangles[t][k]];
+            c[k] = {p.x(), p.y(), p.z()};
+        }
+        std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+        out.insert({c, tri[t]});
+    }
+    return out;
+}
+
+TEST(Defects, ReorderRenumbersTheSameLabelledTriangles) {
+    const Clean& c = clean_biped();
+    fixtures::DefectOptions o;
+    o.seed = 1004;
+    const auto d = fixtures::make_defective(c.mesh, c.tri, DefectKind::Reorder, o);
+    ASSERT_EQ(d.labels.size(), d.soup.sizes.size());
+    EXPECT_EQ(d.eye_polygons, 0);
+    const Mesh m = intake(d.soup, false);
+    ASSERT_EQ(m.vertex_count(), c.mesh.vertex_count());
+    ASSERT_EQ(m.triangle_count(), c.mesh.triangle_count());
+    EXPECT_TRUE(m.stats.closed);
+    EXPECT_EQ(m.stats.components, 1);
+    // Same oriented triangles with the same labels, as a set ...
+    EXPECT_TRUE(labelled_triangles(m, triangle_labels_from_polygons(m, d.labels)) ==
+                labelled_triangles(c.mesh, c.tri));
+    // ... but listed in another order: few vertices and triangles keep their place.
+    int same_vertex = 0, same_triangle = 0;
+    for (int v = 0; v < m.vertex_count(); ++v) same_vertex += m.positions[v] == c.mesh.positions[v];
+    for (int t = 0; t < m.triangle_count(); ++t) same_triangle += m.triangles[t] == c.mesh.triangles[t];
+    EXPECT_LT(same_vertex, m.vertex_count() / 100 + 1);
+    EXPECT_LT(same_triangle, m.triangle_count() / 100 + 1);
+    // Seeded: the same seed gives the same order, another seed another.
+    EXPECT_EQ(fixtures::make_defective(c.mesh, c.tri, DefectKind::Reorder, o).soup.indices,
+              d.soup.indices);
+    o.seed = 7;
+    EXPECT_NE(fixtures::make_defective(c.mesh, c.tri, DefectKind::Reorder, o).soup.indices,
+              d.soup.indices);
+    // Not part of All, and not among the kinds that change the mesh.
+    const auto kinds = fixtures::defect_kinds();
+    EXPECT_EQ(std::count(kinds.begin(), kinds.end(), DefectKind::Reorder), 0);
+    EXPECT_EQ(fixtures::parse_defect("reorder"), DefectKind::Reorder);
 }
 
 TEST(Defects, HoleAroundAGivenCentre) {
