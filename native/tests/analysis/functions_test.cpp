@@ -1,6 +1,9 @@
+#include "analysis/renumbered.h"
 #include "analysis/test_shapes.h"
 
+#include "fixtures/shapes.h"
 #include "segtransfer/analysis/agd.h"
+#include "segtransfer/analysis/canonical_order.h"
 #include "segtransfer/analysis/feature.h"
 #include "segtransfer/analysis/msp_gradient.h"
 #include "segtransfer/analysis/surface_functions.h"
@@ -102,4 +105,48 @@ TEST(Analysis, CancelledBeforeItStarts) {
     Report report;
     EXPECT_THROW(analyse_surface(test::sphere(1.0, 24), AnalysisOptions{}, Progress({}, token), report),
                  CancelledError);
+}
+
+TEST(Analysis, RenumberingTheMeshChangesNoValue) {
+    // With `canonical_order`. 10k vertices: the MSP is traced at every other vertex
+    // (msp_skip_hops by size), a choice that follows the vertex order without it.
+    fixtures::ShapeParams p;
+    p.target_faces = 20000;
+    const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
+    ASSERT_GT(m.vertex_count(), 8000);
+    const test::Renumbered r = test::renumbered(m, 1003);
+    ASSERT_EQ(r.mesh.vertex_count(), m.vertex_count());
+    Report report;
+    AnalysisOptions o;
+    o.canonical_order = true;
+    const SurfaceFunctions a = analyse_surface(m, o, Progress(), report);
+    const SurfaceFunctions b = analyse_surface(r.mesh, o, Progress(), report);
+    EXPECT_TRUE(a.canonical && b.canonical);
+    int differ = 0;
+    for (int v = 0; v < r.mesh.vertex_count(); ++v) {
+        const int o = r.original[v];
+        ASSERT_GE(o, 0);
+        differ += a.msp[o] != b.msp[v] || a.msp_inscribed[o] != b.msp_inscribed[v] ||
+                  a.msp_gradient[o] != b.msp_gradient[v] || a.agd_raw[o] != b.agd_raw[v] ||
+                  a.feature[o] != b.feature[v] || a.normals[o] != b.normals[v];
+    }
+    EXPECT_EQ(differ, 0);  // bit for bit
+}
+
+TEST(CanonicalOrder, RenumberedMeshesGetTheSameNumbering) {
+    const Mesh m = test::capsule(0.5, 3.0, 16);
+    const test::Renumbered r = test::renumbered(m, 5);
+    const CanonicalOrder om = canonical_order(m), orr = canonical_order(r.mesh);
+    EXPECT_FALSE(orr.identity);
+    const Mesh a = renumber_mesh(m, om), b = renumber_mesh(r.mesh, orr);
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.triangles, b.triangles);
+    EXPECT_TRUE(canonical_order(a).identity);
+    // Orientation kept: every triangle's normal is the original triangle's.
+    for (int i = 0; i < a.triangle_count(); ++i)
+        EXPECT_LT((triangle_normal(a, i) - triangle_normal(m, om.triangle[i])).norm(), 1e-12);
+    // Values go there and back.
+    std::vector<int> ids(m.vertex_count());
+    for (int v = 0; v < m.vertex_count(); ++v) ids[v] = v;
+    EXPECT_EQ(to_mesh_order(to_canonical_order(ids, om), om), ids);
 }

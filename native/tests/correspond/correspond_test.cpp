@@ -1,5 +1,6 @@
 // The correspondence stage on hand-built figures (fast) and on generated shapes.
 
+#include "analysis/renumbered.h"
 #include "correspond/correspond_checks.h"
 #include "correspond/synthetic.h"
 
@@ -248,4 +249,33 @@ TEST(CorrespondShapes, NoLeftRightSwapOnPosedAsymmetricBipeds) {
                     s.links, s.swaps, s.text.c_str());
     }
     EXPECT_EQ(swaps, 0);
+}
+
+TEST(CorrespondShapes, RenumberingTheTargetChangesNoPair) {
+    // With analysis.canonical_order the analysis and the skeleton follow the geometry, and the
+    // node means are summed in value order: a renumbered target gives the same correspondence,
+    // pair for pair.
+    fixtures::ShapeParams base;
+    base.target_faces = 4000;
+    const test::Prepared src = test::prepare(base);
+    fixtures::ShapeParams p = base;
+    p.seed = 22;
+    p.pose = 0.5;
+    const Mesh target = fixtures::to_mesh(fixtures::make_shape(p));
+    const test::Renumbered r = test::renumbered(target, 1022);
+    Report report;
+    AnalysisOptions canonical;
+    canonical.canonical_order = true;
+    const SurfaceFunctions fa = analyse_surface(target, canonical, Progress(), report);
+    const Skeleton sa = extract_skeleton(target, fa, SkeletonOptions{}, Progress(), report);
+    const SurfaceFunctions fb = analyse_surface(r.mesh, canonical, Progress(), report);
+    const Skeleton sb = extract_skeleton(r.mesh, fb, SkeletonOptions{}, Progress(), report);
+    CorrespondOptions o;
+    o.max_seconds = 1e9;  // only the deterministic bounds
+    const Correspondence a = match_skeletons(src.skeleton, src.functions, sa, fa, o, Progress(), report);
+    const Correspondence b = match_skeletons(src.skeleton, src.functions, sb, fb, o, Progress(), report);
+    EXPECT_EQ(a.node_pairs, b.node_pairs);
+    EXPECT_EQ(a.target_node_match, b.target_node_match);
+    EXPECT_EQ(a.source_link_match, b.source_link_match);
+    EXPECT_EQ(a.log10_leaf_cost, b.log10_leaf_cost);
 }

@@ -1,3 +1,4 @@
+#include "analysis/renumbered.h"
 #include "analysis/test_shapes.h"
 #include "skeleton/skeleton_checks.h"
 
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -21,9 +23,10 @@ struct Result {
     Report report;
 };
 
-Result run(const Mesh& m, const SkeletonOptions& options = {}) {
+Result run(const Mesh& m, const SkeletonOptions& options = {},
+           const AnalysisOptions& analysis = {}) {
     Result r;
-    r.f = analyse_surface(m, AnalysisOptions{}, Progress(), r.report);
+    r.f = analyse_surface(m, analysis, Progress(), r.report);
     r.s = extract_skeleton(m, r.f, options, Progress(), r.report);
     return r;
 }
@@ -118,4 +121,30 @@ TEST(Skeleton, OpenTubeAndFlatPlateGiveASkeleton) {
     const Result b = run(plate);
     EXPECT_EQ(b.s.component_count(), 1);
     EXPECT_TRUE(test::every_vertex_owned_once(b.s, plate.vertex_count()));
+}
+
+TEST(Skeleton, RenumberingTheMeshGivesTheSameSkeleton) {
+    // With analysis.canonical_order the contraction's collapse order, its ties and the node
+    // numbering follow the geometry, not the file's order: a renumbered mesh has the same
+    // skeleton, node for node.
+    fixtures::ShapeParams p;
+    p.target_faces = 20000;
+    const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
+    const test::Renumbered r = test::renumbered(m, 1003);
+    AnalysisOptions canonical;
+    canonical.canonical_order = true;
+    const Result a = run(m, {}, canonical), b = run(r.mesh, {}, canonical);
+    ASSERT_EQ(a.s.node_count(), b.s.node_count());
+    ASSERT_EQ(a.s.links.size(), b.s.links.size());
+    for (int n = 0; n < a.s.node_count(); ++n) {
+        EXPECT_EQ(a.s.nodes[n].position, b.s.nodes[n].position);
+        EXPECT_EQ(a.s.nodes[n].radius, b.s.nodes[n].radius);
+        std::vector<int> owned;
+        for (int v : b.s.nodes[n].vertices) owned.push_back(r.original[v]);
+        std::sort(owned.begin(), owned.end());
+        EXPECT_EQ(owned, a.s.nodes[n].vertices);
+        EXPECT_EQ(a.s.node_neighbors[n], b.s.node_neighbors[n]);
+    }
+    for (size_t l = 0; l < a.s.links.size(); ++l) EXPECT_EQ(a.s.links[l].nodes, b.s.links[l].nodes);
+    EXPECT_TRUE(test::every_vertex_owned_once(b.s, r.mesh.vertex_count()));
 }

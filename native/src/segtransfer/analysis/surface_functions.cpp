@@ -1,6 +1,7 @@
 #include "segtransfer/analysis/surface_functions.h"
 
 #include "segtransfer/analysis/agd.h"
+#include "segtransfer/analysis/canonical_order.h"
 #include "segtransfer/analysis/feature.h"
 #include "segtransfer/analysis/msp.h"
 #include "segtransfer/analysis/msp_gradient.h"
@@ -10,15 +11,11 @@
 
 namespace segtransfer {
 
-SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
-                                 const Progress& progress, Report& report) {
-    if (mesh.triangle_count() == 0 || mesh.vertex_count() == 0)
-        throw InputError("analysis: the mesh has no triangles");
-    if (options.slice_directions < 1 || options.slice_directions > 360)
-        throw InputError("option 'analysis.slice_directions' must be in [1, 360], got " +
-                         std::to_string(options.slice_directions));
-    if (!(options.gradient_radius > 0.0))
-        throw InputError("option 'analysis.gradient_radius' must be positive");
+namespace {
+
+// The functions of `mesh` as it is numbered (greedy choices follow the vertex order).
+SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& options,
+                                  const Progress& progress, Report& report) {
     SurfaceFunctions out;
     {
         StageTimer timer(report, "analysis.topology");
@@ -70,6 +67,44 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
     report.set_counter("analysis.vertices", mesh.vertex_count());
     report.set_counter("analysis.components", topo.component_count);
     progress.report(1.0, "analysis done");
+    return out;
+}
+
+}  // namespace
+
+SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
+                                 const Progress& progress, Report& report) {
+    if (mesh.triangle_count() == 0 || mesh.vertex_count() == 0)
+        throw InputError("analysis: the mesh has no triangles");
+    if (options.slice_directions < 1 || options.slice_directions > 360)
+        throw InputError("option 'analysis.slice_directions' must be in [1, 360], got " +
+                         std::to_string(options.slice_directions));
+    if (!(options.gradient_radius > 0.0))
+        throw InputError("option 'analysis.gradient_radius' must be positive");
+    if (!options.canonical_order) return analyse_in_order(mesh, options, progress, report);
+    // Computed on the mesh in its canonical numbering and put back in the mesh's order: the
+    // sampling choices (traced MSP vertices, AGD sources, slice frames) and every
+    // floating-point sum then follow the geometry, not the file's vertex and triangle order.
+    const CanonicalOrder order = canonical_order(mesh);
+    if (order.identity) {
+        SurfaceFunctions out = analyse_in_order(mesh, options, progress, report);
+        out.canonical = true;
+        return out;
+    }
+    const SurfaceFunctions c = analyse_in_order(renumber_mesh(mesh, order), options, progress, report);
+    SurfaceFunctions out;
+    out.canonical = true;
+    out.msp = to_mesh_order(c.msp, order);
+    out.msp_depth = to_mesh_order(c.msp_depth, order);
+    out.msp_inscribed = to_mesh_order(c.msp_inscribed, order);
+    out.msp_gradient = to_mesh_order(c.msp_gradient, order);
+    out.agd = to_mesh_order(c.agd, order);
+    out.agd_raw = to_mesh_order(c.agd_raw, order);
+    out.feature = to_mesh_order(c.feature, order);
+    out.concavity = to_mesh_order(c.concavity, order);
+    out.normals = to_mesh_order(c.normals, order);
+    out.vertex_areas = to_mesh_order(c.vertex_areas, order);
+    out.topology = build_topology(mesh);
     return out;
 }
 

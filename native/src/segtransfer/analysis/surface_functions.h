@@ -21,9 +21,10 @@ struct AnalysisOptions {
     double gradient_radius = 0.02; //!< MSP gradient neighbourhood radius / bounding-box diagonal (3.2)
     int agd_samples = 48;          //!< AGD geodesic sources (farthest-point sampled); 0 = exact
     int msp_skip_hops = -1;        //!< MSP traced at vertices more than this many edges apart, averaged between; 0 = every vertex; -1 = by size (0 below 8k vertices, 1 below 60k, else 2)
+    bool canonical_order = false;  //!< analyse (and extract the skeleton) on the mesh numbered from an extremity along the surface (canonical_order.h): the result no longer depends on the vertex and face order of the file
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_directions, gradient_radius,
-                                                agd_samples, msp_skip_hops)
+                                                agd_samples, msp_skip_hops, canonical_order)
 
 //! Per-vertex functions of one mesh; every vector has one entry per mesh vertex.
 struct SurfaceFunctions {
@@ -37,7 +38,8 @@ struct SurfaceFunctions {
     std::vector<double> concavity;     //!< mean signed dihedral angle, radians (< 0: concave)
     std::vector<Vec3> normals;         //!< unit outward vertex normals (angle weighted)
     std::vector<double> vertex_areas;  //!< a third of the area of the vertex's triangles
-    MeshTopology topology;             //!< adjacency the functions were computed on
+    MeshTopology topology;             //!< adjacency of the mesh (in its own numbering)
+    bool canonical = false;            //!< computed on the canonical numbering (AnalysisOptions::canonical_order); extract_skeleton then uses it too
 
     //! Radius of the circle whose perimeter is the MSP of v.
     double msp_radius(int v) const { return msp[v] / (2.0 * M_PI); }

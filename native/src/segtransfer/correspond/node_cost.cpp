@@ -25,18 +25,27 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
     g.node_agd.assign(n, 0.0);
     g.node_msp.assign(n, 0.0);
     std::vector<char> known(n, 0);
+    // The means are summed in value order, so that they do not depend on the mesh's vertex
+    // numbering (a renumbered mesh gives the same skeleton, and then the same costs).
+    std::vector<double> agds, msps;
+    auto sorted_sum = [](std::vector<double>& x) {
+        std::sort(x.begin(), x.end());
+        double sum = 0.0;
+        for (double y : x) sum += y;
+        return sum;
+    };
     for (int i = 0; i < n; ++i) {
-        double agd = 0.0, msp = 0.0;
-        int count = 0;
+        agds.clear();
+        msps.clear();
         for (int v : s.nodes[i].vertices) {
             if (v < 0 || v >= vertex_count || !std::isfinite(f.agd[v])) continue;
-            agd += f.agd[v];
-            msp += std::isfinite(f.msp[v]) ? f.msp[v] : 0.0;
-            ++count;
+            agds.push_back(f.agd[v]);
+            msps.push_back(std::isfinite(f.msp[v]) ? f.msp[v] : 0.0);
         }
+        const int count = static_cast<int>(agds.size());
         if (count > 0) {
-            g.node_agd[i] = agd / count;
-            g.node_msp[i] = msp / count;
+            g.node_agd[i] = sorted_sum(agds) / count;
+            g.node_msp[i] = sorted_sum(msps) / count;
             known[i] = 1;
         }
     }

@@ -1,3 +1,4 @@
+#include "segtransfer/analysis/canonical_order.h"
 #include "segtransfer/core/errors.h"
 #include "segtransfer/skeleton/contraction.h"
 #include "segtransfer/skeleton/skeleton.h"
@@ -531,23 +532,11 @@ Skeleton finish(const Work& w, int vertex_count) {
     return s;
 }
 
-}  // namespace
-
-Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOptions& options,
+// The skeleton of `mesh` as it is numbered (the contraction's order and its ties, the node
+// numbering and every sum follow the vertex order).
+Skeleton extract_in_order(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOptions& options,
                           const Progress& progress, Report& report) {
     const int nv = mesh.vertex_count();
-    if (nv == 0 || mesh.triangle_count() == 0) throw InputError("skeleton: the mesh has no triangles");
-    if (static_cast<int>(f.msp.size()) != nv || static_cast<int>(f.normals.size()) != nv ||
-        static_cast<int>(f.msp_inscribed.size()) != nv ||
-        f.topology.vertex_component.size() != static_cast<size_t>(nv))
-        throw InputError("skeleton: the surface functions were computed on another mesh (" +
-                         std::to_string(f.msp.size()) + " values for " + std::to_string(nv) +
-                         " vertices)");
-    if (!(options.node_spacing > 0.0)) throw InputError("option 'skeleton.node_spacing' must be positive");
-    if (options.prune_rounds < 0 || options.link_smoothing_iterations < 0 ||
-        options.shrink_smoothing_iterations < 0)
-        throw InputError("skeleton: iteration counts must not be negative");
-
     Work w;
     std::vector<Vec3> shrunk;
     {
@@ -605,6 +594,51 @@ Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const Ske
                         std::to_string(f.topology.component_count) + " mesh components",
                     "skeleton");
     progress.report(1.0, "skeleton done");
+    return s;
+}
+
+}  // namespace
+
+Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOptions& options,
+                          const Progress& progress, Report& report) {
+    const int nv = mesh.vertex_count();
+    if (nv == 0 || mesh.triangle_count() == 0) throw InputError("skeleton: the mesh has no triangles");
+    if (static_cast<int>(f.msp.size()) != nv || static_cast<int>(f.normals.size()) != nv ||
+        static_cast<int>(f.msp_inscribed.size()) != nv ||
+        f.topology.vertex_component.size() != static_cast<size_t>(nv))
+        throw InputError("skeleton: the surface functions were computed on another mesh (" +
+                         std::to_string(f.msp.size()) + " values for " + std::to_string(nv) +
+                         " vertices)");
+    if (!(options.node_spacing > 0.0)) throw InputError("option 'skeleton.node_spacing' must be positive");
+    if (options.prune_rounds < 0 || options.link_smoothing_iterations < 0 ||
+        options.shrink_smoothing_iterations < 0)
+        throw InputError("skeleton: iteration counts must not be negative");
+    // With functions from the canonical numbering (AnalysisOptions::canonical_order) the
+    // skeleton is extracted on it too, so the collapse order, its ties and the node numbering
+    // follow the geometry; the nodes' vertices are then put back in the mesh's numbering.
+    if (!f.canonical) return extract_in_order(mesh, f, options, progress, report);
+    const CanonicalOrder order = canonical_order(mesh);
+    if (order.identity) return extract_in_order(mesh, f, options, progress, report);
+    const Mesh canonical = renumber_mesh(mesh, order);
+    SurfaceFunctions g;
+    g.msp = to_canonical_order(f.msp, order);
+    g.msp_depth = to_canonical_order(f.msp_depth, order);
+    g.msp_inscribed = to_canonical_order(f.msp_inscribed, order);
+    g.msp_gradient = to_canonical_order(f.msp_gradient, order);
+    g.agd = to_canonical_order(f.agd, order);
+    g.agd_raw = to_canonical_order(f.agd_raw, order);
+    g.feature = to_canonical_order(f.feature, order);
+    g.concavity = to_canonical_order(f.concavity, order);
+    g.normals = to_canonical_order(f.normals, order);
+    g.vertex_areas = to_canonical_order(f.vertex_areas, order);
+    g.topology = build_topology(canonical);
+    g.canonical = true;
+    Skeleton s = extract_in_order(canonical, g, options, progress, report);
+    for (SkeletonNode& node : s.nodes) {
+        for (int& v : node.vertices) v = order.vertex[v];
+        std::sort(node.vertices.begin(), node.vertices.end());
+    }
+    s.vertex_node = to_mesh_order(s.vertex_node, order);
     return s;
 }
 
