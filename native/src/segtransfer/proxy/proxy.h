@@ -34,7 +34,7 @@ struct ProxyOptions {
     double small_piece_share = 0.02;  //!< a piece (connected after welding) with less than this share of the total area is left out of the proxy and takes the part of the nearest labelled body surface (eyes, teeth, buttons); the largest piece is always kept
     double weld_tolerance = 1e-7;  //!< vertices whose positions round to the same cell of this size x bounding-box diagonal are one vertex (the seams of exported meshes)
     double min_body_share = 0.5;   //!< small pieces are only set apart when the other pieces (the body) hold at least this share of the area; otherwise (an object of many small pieces) every piece is kept
-    int dense_triangles = 60000;   //!< "auto": an input (or its welded body) with more triangles than this takes the volume proxy even when it is one closed manifold piece, since the skeleton analysis grows faster than linearly (a 1M-face target: 210 s on its own surface); the benchmark's densest meshes (56k) stay on their own; 0: never
+    int dense_triangles = 200000;   //!< "auto": an input (or its welded body) with more triangles than this takes the volume proxy even when it is one closed manifold piece, since the skeleton analysis grows faster than linearly (a 1M-face target: 210 s on its own surface); the benchmark's meshes (56k at most, 140k after the density defect) stay on their own, since the 20k voxel proxy costs accuracy (Armadillo density targets 0.743 -> 0.474); 0: never
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProxyOptions, mode, voxel_ratio, min_triangles,
                                                 max_triangles, memory_mb, min_thickness,
