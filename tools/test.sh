@@ -10,6 +10,13 @@ echo "== C++ tests (ctest)"
 /usr/bin/ctest --test-dir build/release --output-on-failure -j2 -LE slow || status=1
 
 echo "== Python tests (pytest)"
+# The benchmark tests read ../shared/psb unpacked into build/psb (never committed); without
+# ../shared they skip with a message.
+if [ -d ../shared/psb ] && [ ! -f build/psb/off/1.off ]; then
+  echo "unpacking ../shared/psb into build/psb"
+  mkdir -p build/psb
+  for f in ../shared/psb/*.tar.xz; do tar -xJf "$f" -C build/psb || status=1; done
+fi
 SEGTRANSFER_BIN="$PWD/build/release/bin/segtransfer" .venv/bin/python -m pytest -q \
   native/python/tests $( [ -d addon/tests ] && echo addon/tests ) || status=1
 
