@@ -92,19 +92,29 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
         return out;
     }
     const SurfaceFunctions c = analyse_in_order(renumber_mesh(mesh, order), options, progress, report);
-    SurfaceFunctions out;
+    SurfaceFunctions out = renumber_functions(c, order, false, mesh);
     out.canonical = true;
-    out.msp = to_mesh_order(c.msp, order);
-    out.msp_depth = to_mesh_order(c.msp_depth, order);
-    out.msp_inscribed = to_mesh_order(c.msp_inscribed, order);
-    out.msp_gradient = to_mesh_order(c.msp_gradient, order);
-    out.agd = to_mesh_order(c.agd, order);
-    out.agd_raw = to_mesh_order(c.agd_raw, order);
-    out.feature = to_mesh_order(c.feature, order);
-    out.concavity = to_mesh_order(c.concavity, order);
-    out.normals = to_mesh_order(c.normals, order);
-    out.vertex_areas = to_mesh_order(c.vertex_areas, order);
-    out.topology = build_topology(mesh);
+    return out;
+}
+
+SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOrder& order,
+                                    bool to_canonical, const Mesh& renumbered) {
+    auto permute = [&](const auto& values) {
+        return to_canonical ? to_canonical_order(values, order) : to_mesh_order(values, order);
+    };
+    SurfaceFunctions out;
+    out.canonical = f.canonical;
+    out.msp = permute(f.msp);
+    out.msp_depth = permute(f.msp_depth);
+    out.msp_inscribed = permute(f.msp_inscribed);
+    out.msp_gradient = permute(f.msp_gradient);
+    out.agd = permute(f.agd);
+    out.agd_raw = permute(f.agd_raw);
+    out.feature = permute(f.feature);
+    out.concavity = permute(f.concavity);
+    out.normals = permute(f.normals);
+    out.vertex_areas = permute(f.vertex_areas);
+    out.topology = build_topology(renumbered);
     return out;
 }
 

@@ -52,6 +52,14 @@ struct SurfaceFunctions {
 //! "analysis.msp_gradient", "analysis.agd", "analysis.feature"; warnings msp_open_contour,
 //! msp_unresolved, analysis_degenerate_normals. Throws InputError for a mesh without
 //! triangles, CancelledError when cancelled.
+struct CanonicalOrder;
+
+//! `f` with every per-vertex function permuted by `order`: into the canonical numbering
+//! (`to_canonical`) or back into the mesh's; the topology is built from `renumbered`, the mesh
+//! in the numbering of the result.
+SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOrder& order,
+                                    bool to_canonical, const Mesh& renumbered);
+
 SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
                                  const Progress& progress, Report& report);
 

@@ -620,18 +620,7 @@ Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const Ske
     const CanonicalOrder order = canonical_order(mesh);
     if (order.identity) return extract_in_order(mesh, f, options, progress, report);
     const Mesh canonical = renumber_mesh(mesh, order);
-    SurfaceFunctions g;
-    g.msp = to_canonical_order(f.msp, order);
-    g.msp_depth = to_canonical_order(f.msp_depth, order);
-    g.msp_inscribed = to_canonical_order(f.msp_inscribed, order);
-    g.msp_gradient = to_canonical_order(f.msp_gradient, order);
-    g.agd = to_canonical_order(f.agd, order);
-    g.agd_raw = to_canonical_order(f.agd_raw, order);
-    g.feature = to_canonical_order(f.feature, order);
-    g.concavity = to_canonical_order(f.concavity, order);
-    g.normals = to_canonical_order(f.normals, order);
-    g.vertex_areas = to_canonical_order(f.vertex_areas, order);
-    g.topology = build_topology(canonical);
+    SurfaceFunctions g = renumber_functions(f, order, true, canonical);
     g.canonical = true;
     Skeleton s = extract_in_order(canonical, g, options, progress, report);
     for (SkeletonNode& node : s.nodes) {
