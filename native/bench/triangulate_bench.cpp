@@ -12,7 +12,6 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
-#include <cmath>
 #include <vector>
 
 namespace segtransfer {
@@ -33,13 +32,7 @@ void BM_TriangulateStar(benchmark::State& state) {
 }
 
 void BM_TriangulateCircle(benchmark::State& state) {
-    const int n = static_cast<int>(state.range(0));
-    PolygonSoup circle;
-    for (int i = 0; i < n; ++i)
-        circle.positions.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0);
-    circle.sizes = {n};
-    for (int i = 0; i < n; ++i) circle.indices.push_back(i);
-    run(state, circle);
+    run(state, fixtures::circle_polygon(static_cast<int>(state.range(0))));
 }
 
 BENCHMARK(BM_TriangulateStar)->RangeMultiplier(10)->Range(200, 200000)->Unit(benchmark::kMillisecond);

@@ -198,18 +198,14 @@ TEST(IntakeTriangulate, Star20000GonTilesExactly) {
 }
 
 TEST(IntakeTriangulate, Convex20000GonTilesExactly) {
-    PolygonSoup circle;
-    const int n = 20000;
-    for (int i = 0; i < n; ++i)
-        circle.positions.emplace_back(std::cos(2 * M_PI * i / n), std::sin(2 * M_PI * i / n), 0);
-    circle.sizes = {n};
-    for (int i = 0; i < n; ++i) circle.indices.push_back(i);
-    expect_tiles_polygon(circle);
+    expect_tiles_polygon(fx::circle_polygon(20000));
 }
 
 // A comb of 2,000 teeth: long thin ears next to runs of collinear corners, and a polygon box
 // far wider than tall (the grid must not put every corner in one row of cells).
-TEST(IntakeTriangulate, Comb2000TeethTilesExactly) { expect_tiles_polygon(fx::comb_polygon(2000)); }
+TEST(IntakeTriangulate, Comb2000TeethTilesExactly) {
+    expect_tiles_polygon(fx::comb_polygon(2000));
+}
 
 TEST(IntakeTriangulate, Comb201GonWithCollinearRunsTilesExactly) {
     const PolygonSoup comb = fx::comb_polygon(33);

@@ -1,5 +1,7 @@
 #include "segtransfer/analysis/agd.h"
 
+#include "segtransfer/analysis/geodesic.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -13,45 +15,6 @@ namespace segtransfer {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::vector<double> edge_lengths(const Mesh& mesh, const MeshTopology& topo) {
-    std::vector<double> len(topo.vertex_neighbors.size());
-    for (int v = 0; v < mesh.vertex_count(); ++v)
-        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k)
-            len[k] = (mesh.positions[v] - mesh.positions[topo.vertex_neighbors[k]]).norm();
-    return len;
-}
-
-using HeapItem = std::pair<double, int>;
-struct Greater {
-    bool operator()(const HeapItem& a, const HeapItem& b) const { return a.first > b.first; }
-};
-
-// Dijkstra from `source`; when `bound` is given, only vertices whose distance improves on
-// bound[v] are settled (the incremental farthest-point-sampling update) and bound is lowered.
-template <class Visit>
-void dijkstra(const MeshTopology& topo, const std::vector<double>& len, int source,
-              std::vector<double>& dist, std::vector<HeapItem>& heap, Visit&& visit) {
-    heap.clear();
-    dist[source] = 0.0;
-    heap.push_back({0.0, source});
-    while (!heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end(), Greater{});
-        const auto [d, v] = heap.back();
-        heap.pop_back();
-        if (d > dist[v]) continue;
-        visit(v, d);
-        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
-            const int u = topo.vertex_neighbors[k];
-            const double nd = d + len[k];
-            if (nd < dist[u]) {
-                dist[u] = nd;
-                heap.push_back({nd, u});
-                std::push_heap(heap.begin(), heap.end(), Greater{});
-            }
-        }
-    }
-}
 
 }  // namespace
 

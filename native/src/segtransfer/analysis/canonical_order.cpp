@@ -1,12 +1,12 @@
 #include "segtransfer/analysis/canonical_order.h"
 
+#include "segtransfer/analysis/geodesic.h"
 #include "segtransfer/analysis/mesh_topology.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <queue>
 #include <utility>
 
 namespace segtransfer {
@@ -18,6 +18,14 @@ bool position_less(const Vec3& p, const Vec3& q) {
     if (p.z() != q.z()) return p.z() < q.z();
     if (p.x() != q.x()) return p.x() < q.x();
     return p.y() < q.y();
+}
+
+// Triangle t's corners in canonical indices, rotated to start at the smallest (orientation kept).
+std::array<int, 3> canonical_corners(const Mesh& mesh, int t, const std::vector<int>& rank) {
+    std::array<int, 3> k;
+    for (int c = 0; c < 3; ++c) k[c] = rank[mesh.triangles[t][c]];
+    std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
+    return k;
 }
 
 }  // namespace
@@ -52,20 +60,10 @@ CanonicalOrder canonical_order(const Mesh& mesh) {
             far[c] = d, start[c] = v;
     }
     std::vector<double> dist(nv, std::numeric_limits<double>::infinity());
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> heap;
+    const std::vector<double> len = edge_lengths(mesh, topo);
+    std::vector<HeapItem> heap;
     for (int s : start)
-        if (s >= 0) dist[s] = 0.0, heap.push({0.0, s});
-    while (!heap.empty()) {
-        const auto [d, v] = heap.top();
-        heap.pop();
-        if (d > dist[v]) continue;
-        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
-            const int u = topo.vertex_neighbors[k];
-            const double nd = d + (mesh.positions[u] - mesh.positions[v]).norm();
-            if (nd < dist[u]) dist[u] = nd, heap.push({nd, u});
-        }
-    }
+        if (s >= 0) dijkstra(topo, len, s, dist, heap, [](int, double) {});
     std::vector<long long> step(nv);
     for (int v = 0; v < nv; ++v)
         step[v] = std::isfinite(dist[v]) ? std::llround(dist[v] / grid) : std::numeric_limits<long long>::max();
@@ -81,12 +79,7 @@ CanonicalOrder canonical_order(const Mesh& mesh) {
 
     // Each triangle's corners in new indices, rotated to start at the smallest.
     std::vector<std::array<int, 3>> key(nt);
-    for (int t = 0; t < nt; ++t) {
-        std::array<int, 3> k;
-        for (int c = 0; c < 3; ++c) k[c] = order.vertex_rank[mesh.triangles[t][c]];
-        std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
-        key[t] = k;
-    }
+    for (int t = 0; t < nt; ++t) key[t] = canonical_corners(mesh, t, order.vertex_rank);
     order.triangle.resize(nt);
     std::iota(order.triangle.begin(), order.triangle.end(), 0);
     std::stable_sort(order.triangle.begin(), order.triangle.end(),
@@ -108,10 +101,7 @@ Mesh renumber_mesh(const Mesh& mesh, const CanonicalOrder& order) {
     out.triangle_polygon.resize(mesh.triangle_polygon.size());
     for (size_t i = 0; i < order.triangle.size(); ++i) {
         const int t = order.triangle[i];
-        std::array<int, 3> k;
-        for (int c = 0; c < 3; ++c) k[c] = order.vertex_rank[mesh.triangles[t][c]];
-        std::rotate(k.begin(), std::min_element(k.begin(), k.end()), k.end());
-        out.triangles[i] = k;
+        out.triangles[i] = canonical_corners(mesh, t, order.vertex_rank);
         if (t < static_cast<int>(mesh.triangle_polygon.size())) out.triangle_polygon[i] = mesh.triangle_polygon[t];
     }
     return out;

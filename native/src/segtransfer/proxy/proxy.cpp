@@ -337,9 +337,6 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
         return finish();
     }
     const bool dense = options.dense_triangles > 0 && input.triangle_count() > options.dense_triangles;
-    const std::string dense_why = "the input has " + std::to_string(input.triangle_count()) +
-                                  " triangles, more than proxy.dense_triangles (" +
-                                  std::to_string(options.dense_triangles) + ")";
     if (clean && options.mode == "auto" && !dense) {
         proxy.reason = "the input is one closed manifold piece";
         return finish();
@@ -414,7 +411,9 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
     if (options.mode == "volume")
         why << "proxy.mode is \"volume\"" << (clean ? "" : " (the input has " + found + ")");
     else if (dense && (clean || welded_clean))
-        why << dense_why << (clean ? "" : " (and " + found + ")");
+        why << "the input has " << input.triangle_count()
+            << " triangles, more than proxy.dense_triangles (" << options.dense_triangles << ")"
+            << (clean ? "" : " (and " + found + ")");
     else
         why << "the input has " << found << "; welded" << (small.empty() ? "" : " with " + small)
             << " it is still not one closed manifold piece ("
