@@ -36,12 +36,14 @@ TransferOptions resolve_options(const std::string& preset, const std::vector<std
         } catch (const nlohmann::json::parse_error&) {
             value = text;
         }
-        const auto dot = key.find('.');
-        if (dot == std::string::npos) {
-            j[key] = value;
-        } else {
-            j[key.substr(0, dot)][key.substr(dot + 1)] = value;
+        // a.b.c=v sets {"a": {"b": {"c": v}}}, merged into what is there.
+        nlohmann::json* node = &j;
+        size_t start = 0;
+        for (size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', start)) {
+            node = &(*node)[key.substr(start, dot - start)];
+            start = dot + 1;
         }
+        (*node)[key.substr(start)] = value;
     }
     if (!method.empty()) j["method"] = method;
     if (jobs >= 0) j["jobs"] = jobs;

@@ -1,6 +1,7 @@
 #include "fixtures/shapes.h"
 
 #include "segtransfer/core/errors.h"
+#include "segtransfer/core/options.h"
 #include "segtransfer/correspond/correspond.h"
 #include "segtransfer/eval/metrics.h"
 #include "segtransfer/mesh/intake.h"
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -59,12 +61,14 @@ TEST(SkeletonMethod, TransferOfAFigureOntoItselfReturnsItsOwnLabels) {
     const Side s = prepare(figure(8000));
     SkeletonTransferOptions o;
     o.refine_boundaries = true;
+    o.anchored_labels = false;
     Report report;
     const auto labels = transfer(s, s, o, report);
     EXPECT_GE(accuracy(s, labels), 0.99) << report.to_json().dump();
     // Node-owner labels alone do not get there (the test would pass without the refinement).
     SkeletonTransferOptions off;
     off.refine_boundaries = false;
+    off.anchored_labels = false;
     Report r_off;
     EXPECT_LT(accuracy(s, transfer(s, s, off, r_off)), 0.97);
     // The refinement ran: most boundaries were carried over.
@@ -83,6 +87,7 @@ TEST(SkeletonMethod, RefinedBoundariesBeatNodeOwnerLabelsOnPosedFigures) {
         SkeletonTransferOptions on, off;
         on.refine_boundaries = true;
         on.volumetric_ratio = false;
+        on.anchored_labels = off.anchored_labels = false;
         off.refine_boundaries = false;
         Report r_on, r_off;
         const double a_on = accuracy(t, transfer(s, t, on, r_on));
@@ -130,4 +135,86 @@ TEST(SkeletonMethod, ABadHomeShareIsAnInputError) {
     o.home_share = 1.5;
     Report report;
     EXPECT_THROW(transfer(s, s, o, report), InputError);
+}
+
+TEST(AnchoredLabels, TransferOfAFigureOntoItselfReturnsItsOwnLabelsWithNoResidual) {
+    const Side s = prepare(figure(8000));
+    SkeletonTransferOptions o;
+    o.anchored_labels = true;
+    Report report;
+    const auto labels = transfer(s, s, o, report);
+    EXPECT_GE(accuracy(s, labels), 0.99);
+    // Every vertex lands on itself: no distance to the source surface.
+    EXPECT_LT(report.data()["skeleton_transfer"]["anchored_residual"].get<double>(), 1e-3);
+    EXPECT_GT(report.counter("anchored.carried"), 0.9 * s.mesh.vertex_count());
+}
+
+TEST(AnchoredLabels, BeatNodeOwnerLabelsOnPosedFigures) {
+    const Side s = prepare(figure(8000));
+    for (const auto& [seed, pose] : std::vector<std::pair<uint32_t, double>>{{3, 0.5}, {1, 0.3}}) {
+        const Side t = prepare(figure(8000, seed, pose));
+        SkeletonTransferOptions on, off;
+        on.anchored_labels = true;
+        off.anchored_labels = false;
+        Report r_on, r_off;
+        const double a_on = accuracy(t, transfer(s, t, on, r_on));
+        const double a_off = accuracy(t, transfer(s, t, off, r_off));
+        EXPECT_GT(a_on, a_off + 0.01) << "seed " << seed << ": anchored " << a_on << " node-owner " << a_off;
+        EXPECT_FALSE(r_off.data()["skeleton_transfer"].contains("anchored_residual"));
+    }
+}
+
+TEST(AnchoredLabels, AWrongCorrespondenceLeavesALargeResidual) {
+    const Side s = prepare(figure(6000));
+    const Side t = prepare(figure(6000, 2, 0.4));
+    Report report;
+    const Correspondence right = match_skeletons(s.analysed.skeleton, s.analysed.functions,
+                                                 t.analysed.skeleton, t.analysed.functions,
+                                                 CorrespondOptions{}, Progress(), report);
+    // The same matched target nodes, each paired with the source node of another one.
+    Correspondence wrong = right;
+    std::vector<int> matched;
+    for (int n = 0; n < t.analysed.skeleton.node_count(); ++n)
+        if (right.target_node_match[n] >= 0) matched.push_back(n);
+    ASSERT_GT(matched.size(), 10u);
+    for (size_t i = 0; i < matched.size(); ++i)
+        wrong.target_node_match[matched[i]] =
+            right.target_node_match[matched[(i + matched.size() / 2) % matched.size()]];
+    auto residual = [&](const Correspondence& c) {
+        return anchored_labels(s.mesh, s.analysed.functions.topology, s.analysed.skeleton,
+                               s.triangle_labels, t.mesh, t.analysed.skeleton, c,
+                               AnchoredOptions{}, report)
+            .residual;
+    };
+    const double r_right = residual(right), r_wrong = residual(wrong);
+    EXPECT_LT(r_right, 0.1);
+    EXPECT_GT(r_wrong, 2.0 * r_right) << "right " << r_right << " wrong " << r_wrong;
+}
+
+TEST(AnchoredLabels, BadOptionsAreInputErrors) {
+    const Side s = prepare(figure(2000));
+    for (int k = 0; k < 3; ++k) {
+        SkeletonTransferOptions o;
+        o.anchored_labels = true;
+        if (k == 0) o.anchored.search_hops = -1;
+        if (k == 1) o.anchored.prior_weight = -1.0;
+        if (k == 2) o.anchored.max_scale = 0.5;
+        Report report;
+        EXPECT_THROW(transfer(s, s, o, report), InputError) << k;
+    }
+}
+
+TEST(AnchoredLabels, NestedOptionsMergeFieldByField) {
+    SkeletonTransferOptions o;
+    o.anchored.fit_hops = 7;  // e.g. from a preset
+    apply_options(o, nlohmann::json::parse(R"({"anchored": {"search_hops": 2}})"), "skeleton_transfer");
+    EXPECT_EQ(o.anchored.search_hops, 2);
+    EXPECT_EQ(o.anchored.fit_hops, 7);  // kept, not reset to the default
+    try {
+        apply_options(o, nlohmann::json::parse(R"({"anchored": {"nope": 1}})"), "skeleton_transfer");
+        ADD_FAILURE() << "an unknown nested key was accepted";
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("skeleton_transfer.anchored.nope"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(apply_options(o, nlohmann::json::parse(R"({"anchored": 3})"), "skeleton_transfer"), InputError);
 }

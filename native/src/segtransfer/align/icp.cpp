@@ -1,5 +1,6 @@
 #include "segtransfer/align/internal.h"
 #include "segtransfer/core/errors.h"
+#include "segtransfer/core/rotation.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -84,11 +85,8 @@ void kabsch_step(const std::vector<Vec3>& z, const std::vector<Vec3>& y,
     mean_z /= static_cast<double>(n);
     mean_y /= static_cast<double>(n);
     Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-    for (std::size_t i = 0; i < n; ++i) h += (z[i] - mean_z) * (y[match[i]] - mean_y).transpose();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-    if ((svd.matrixV() * svd.matrixU().transpose()).determinant() < 0) d(2, 2) = -1.0;
-    r.rotation = svd.matrixV() * d * svd.matrixU().transpose();
+    for (std::size_t i = 0; i < n; ++i) h += (y[match[i]] - mean_y) * (z[i] - mean_z).transpose();
+    r.rotation = nearest_proper_rotation(h);
     r.translation = mean_y - r.rotation * mean_z;
 }
 

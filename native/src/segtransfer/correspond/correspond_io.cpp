@@ -55,27 +55,37 @@ nlohmann::json correspondence_to_json(const Skeleton& source, const Skeleton& ta
     return j;
 }
 
-std::vector<int> majority_node_labels(const Skeleton& skeleton, const Mesh& mesh,
-                                      const std::vector<int>& triangle_labels) {
-    // Vertex label: the label of most of its triangles.
+namespace {
+
+// The label with the most votes (the smallest label on a tie); -1 for none.
+int top_vote(const std::map<int, int>& m) {
+    int best = -1, count = 0;
+    for (const auto& [label, n] : m)
+        if (n > count) best = label, count = n;
+    return best;
+}
+
+}  // namespace
+
+std::vector<int> majority_vertex_labels(const Mesh& mesh, const std::vector<int>& triangle_labels) {
     std::vector<std::map<int, int>> votes(mesh.vertex_count());
     for (int t = 0; t < mesh.triangle_count() && t < static_cast<int>(triangle_labels.size()); ++t)
         if (triangle_labels[t] >= 0)
             for (int v : mesh.triangles[t]) ++votes[v][triangle_labels[t]];
-    auto top = [](const std::map<int, int>& m) {
-        int best = -1, count = 0;
-        for (const auto& [label, n] : m)
-            if (n > count) best = label, count = n;
-        return best;
-    };
     std::vector<int> vertex_label(mesh.vertex_count(), -1);
-    for (int v = 0; v < mesh.vertex_count(); ++v) vertex_label[v] = top(votes[v]);
+    for (int v = 0; v < mesh.vertex_count(); ++v) vertex_label[v] = top_vote(votes[v]);
+    return vertex_label;
+}
+
+std::vector<int> majority_node_labels(const Skeleton& skeleton, const Mesh& mesh,
+                                      const std::vector<int>& triangle_labels) {
+    const std::vector<int> vertex_label = majority_vertex_labels(mesh, triangle_labels);
     std::vector<int> out(skeleton.node_count(), -1);
     for (int n = 0; n < skeleton.node_count(); ++n) {
         std::map<int, int> m;
         for (int v : skeleton.nodes[n].vertices)
             if (v >= 0 && v < mesh.vertex_count() && vertex_label[v] >= 0) ++m[vertex_label[v]];
-        out[n] = top(m);
+        out[n] = top_vote(m);
     }
     return out;
 }

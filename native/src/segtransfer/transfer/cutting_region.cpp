@@ -2,6 +2,7 @@
 
 #include "segtransfer/align/embree_scene.h"
 #include "segtransfer/core/errors.h"
+#include "segtransfer/core/rotation.h"
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -154,10 +155,7 @@ Eigen::Matrix3d fit_rotation(const std::vector<Vec3>& p, const std::vector<Vec3>
                              const std::vector<double>& w) {
     Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
     for (size_t i = 0; i < p.size(); ++i) h += w[i] * q[i] * p[i].transpose();
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) d(2, 2) = -1.0;
-    return svd.matrixU() * d * svd.matrixV().transpose();
+    return nearest_proper_rotation(h);
 }
 
 }  // namespace

@@ -477,6 +477,30 @@ std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_an
     }
     auto labels = triangle_labels_from_vertices(target, vertex_labels);
     smooth_labels(target, target_analysis.functions.topology, labels, options.smoothing_rounds);
+    double anchored_residual = std::numeric_limits<double>::quiet_NaN();
+    if (options.anchored_labels) {
+        std::vector<int> source_labels;
+        if (source_triangle_labels) {
+            source_labels = *source_triangle_labels;
+        } else {  // the source's node labels, through the node owning each triangle's first corner
+            const Skeleton& ss = source_analysis.skeleton;
+            source_labels.assign(source.triangle_count(), kUnassigned);
+            for (int t = 0; t < source.triangle_count(); ++t) {
+                const int v = source.triangles[t][0];
+                const int n = v < static_cast<int>(ss.vertex_node.size()) ? ss.vertex_node[v] : -1;
+                if (n >= 0 && n < static_cast<int>(source_node_labels.size())) source_labels[t] = source_node_labels[n];
+            }
+        }
+        const AnchoredLabels anchored =
+            anchored_labels(source, source_analysis.functions.topology, source_analysis.skeleton,
+                            source_labels, target, ts, c, options.anchored, report);
+        // A part no target node took (listed above as missing) is not brought back here.
+        for (int t = 0; t < target.triangle_count(); ++t)
+            if (anchored.triangle_labels[t] >= 0 && taken.count(anchored.triangle_labels[t]))
+                labels[t] = anchored.triangle_labels[t];
+        smooth_labels(target, target_analysis.functions.topology, labels, options.anchored.smoothing_rounds);
+        anchored_residual = anchored.residual;
+    }
     report.data()["skeleton_transfer"] = {
         {"target_nodes", ts.node_count()},
         {"target_nodes_matched", matched},
@@ -488,6 +512,8 @@ std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_an
         {"unmatched_target_links", c.unmatched_target_links.size()},
         {"source_parts_without_counterpart", missing},
         {"refined", false}};
+    if (std::isfinite(anchored_residual))
+        report.data()["skeleton_transfer"]["anchored_residual"] = anchored_residual;
     if (!options.refine_boundaries) return labels;
     if (!source_triangle_labels) {
         report.warn("skeleton_refine_needs_labels",

@@ -15,6 +15,7 @@
 #include "segtransfer/core/report.h"
 #include "segtransfer/correspond/correspond.h"
 #include "segtransfer/skeleton/skeleton.h"
+#include "segtransfer/transfer/anchored.h"
 #include "segtransfer/transfer/association.h"
 #include "segtransfer/transfer/boundaries.h"
 #include "segtransfer/transfer/cutting_region.h"
@@ -35,6 +36,8 @@ struct SkeletonTransferOptions {
     bool use_snakes = false;         //!< refine each mapped boundary by the snake of 5.6 (false: the mapped boundary is snapped as it is)
     bool volumetric_ratio = true;    //!< infer the target link ratio from matched MSP-gradient boundaries (5.3); false: the target boundary sits at the source's link ratio along the matched path
     double max_border_shift = 1.0;   //!< a transferred boundary is kept only when its mean distance to the node-owner border of the same two parts is at most this x the local link radius (warning transfer_boundary_implausible); a large value keeps every one
+    bool anchored_labels = true;     //!< label each target triangle by the nearest source triangle after the local rigid motion of its nodes (anchored.h); false: by its node's matched source node (node-owner labels)
+    AnchoredOptions anchored;        //!< the anchored labels' options
     double home_share = 0.5;         //!< a node-owner region belongs to the cut piece holding more than this share of its area; a piece that several regions of different parts belong to keeps the node-owner labels (an untransferred boundary inside)
     BoundaryOptions boundaries;      //!< source boundaries (5.1)
     AssociationOptions association;  //!< boundary -> link (5.2)
@@ -46,7 +49,7 @@ struct SkeletonTransferOptions {
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, smoothing_rounds,
                                                 refine_boundaries, use_snakes, volumetric_ratio,
-                                                max_border_shift,
+                                                max_border_shift, anchored_labels, anchored,
                                                 home_share,
                                                 boundaries, association, volumetric,
                                                 cutting_region, cylinder, snakes, labels_out)

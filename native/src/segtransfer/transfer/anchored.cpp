@@ -1,0 +1,214 @@
+#include "segtransfer/transfer/anchored.h"
+
+#include "segtransfer/align/nearest.h"
+#include "segtransfer/core/errors.h"
+#include "segtransfer/core/rotation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <string>
+
+namespace segtransfer {
+
+namespace {
+
+// Nodes at most `hops` skeleton edges from `start` (breadth first, `start` first).
+std::vector<int> nodes_within(const Skeleton& s, int start, int hops, std::vector<int>& mark,
+                              int stamp) {
+    std::vector<int> out{start};
+    mark[start] = stamp;
+    std::vector<int> depth{0};
+    for (size_t i = 0; i < out.size(); ++i) {
+        if (depth[i] >= hops) continue;
+        for (int m : s.node_neighbors[out[i]]) {
+            if (mark[m] == stamp) continue;
+            mark[m] = stamp;
+            out.push_back(m);
+            depth.push_back(depth[i] + 1);
+        }
+    }
+    return out;
+}
+
+// x_source = anchor + scale * rotation * (x_target - origin).
+struct LocalMotion {
+    Vec3 origin = Vec3::Zero();
+    Vec3 anchor = Vec3::Zero();
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+    double scale = 1.0;
+    int source_node = -1;
+    Vec3 apply(const Vec3& x) const { return anchor + scale * (rotation * (x - origin)); }
+};
+
+// Rotation taking the target positions of `pairs` onto their source positions, with
+// `prior_weight` x (their spread) of `prior` added to the cross-covariance.
+Eigen::Matrix3d fit_pairs(const Skeleton& ss, const Skeleton& ts,
+                          const std::vector<std::array<int, 2>>& pairs,
+                          const Eigen::Matrix3d& prior, double prior_weight) {
+    if (pairs.empty()) return prior;
+    Vec3 ms = Vec3::Zero(), mt = Vec3::Zero();
+    for (const auto& [s, t] : pairs) {
+        ms += ss.nodes[s].position;
+        mt += ts.nodes[t].position;
+    }
+    ms /= static_cast<double>(pairs.size());
+    mt /= static_cast<double>(pairs.size());
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    double spread = 0.0;
+    for (const auto& [s, t] : pairs) {
+        const Vec3 a = ss.nodes[s].position - ms, b = ts.nodes[t].position - mt;
+        h += a * b.transpose();
+        spread += a.norm() * b.norm();
+    }
+    if (!(spread > 0.0)) return prior;
+    return nearest_proper_rotation(h + prior_weight * spread * prior);
+}
+
+// RMS distance of the surface (vertex areas as weights) to its area centroid.
+double rms_radius(const Mesh& mesh, const MeshTopology& topo) {
+    Vec3 centroid = Vec3::Zero();
+    double area = 0.0;
+    for (int v = 0; v < mesh.vertex_count() && v < static_cast<int>(topo.vertex_areas.size()); ++v) {
+        centroid += topo.vertex_areas[v] * mesh.positions[v];
+        area += topo.vertex_areas[v];
+    }
+    if (!(area > 0.0)) return 0.0;
+    centroid /= area;
+    double sum = 0.0;
+    for (int v = 0; v < mesh.vertex_count() && v < static_cast<int>(topo.vertex_areas.size()); ++v)
+        sum += topo.vertex_areas[v] * (mesh.positions[v] - centroid).squaredNorm();
+    return std::sqrt(sum / area);
+}
+
+}  // namespace
+
+AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
+                              const Skeleton& ss, const std::vector<int>& source_triangle_labels,
+                              const Mesh& target, const Skeleton& ts, const Correspondence& c,
+                                      const AnchoredOptions& o, Report& report) {
+    if (o.fit_hops < 0 || o.search_hops < 0)
+        throw InputError("anchored.fit_hops and anchored.search_hops must be >= 0");
+    if (!(o.prior_weight >= 0.0)) throw InputError("anchored.prior_weight must be >= 0");
+    if (!(o.max_scale >= 1.0)) throw InputError("anchored.max_scale must be >= 1");
+    if (static_cast<int>(source_triangle_labels.size()) != source.triangle_count())
+        throw InputError("anchored labels need one label per source triangle");
+    const int nt = ts.node_count(), ns = ss.node_count();
+    auto match_of = [&](int j) {
+        const int s = j < static_cast<int>(c.target_node_match.size()) ? c.target_node_match[j] : -1;
+        return s >= 0 && s < ns ? s : -1;
+    };
+    std::vector<std::array<int, 2>> all;
+    for (int j = 0; j < nt; ++j)
+        if (match_of(j) >= 0) all.push_back({match_of(j), j});
+    AnchoredLabels result;
+    result.residual = std::numeric_limits<double>::quiet_NaN();
+    std::vector<int>& out = result.triangle_labels;
+    out.assign(target.triangle_count(), -1);
+    if (all.empty()) return result;
+    const Eigen::Matrix3d global =
+        all.size() >= 3 ? fit_pairs(ss, ts, all, Eigen::Matrix3d::Identity(), 0.0)
+                        : Eigen::Matrix3d::Identity();
+    // The motion of every matched target node.
+    std::vector<int> mark(std::max(nt, ns), -1);
+    int stamp = 0;
+    std::vector<LocalMotion> motion(nt);
+    std::vector<int> anchor(nt, -1);  // the matched node whose motion a node follows
+    std::deque<int> queue;
+    for (const auto& [s, j] : all) {
+        std::vector<std::array<int, 2>> near;
+        for (int k : nodes_within(ts, j, o.fit_hops, mark, stamp++))
+            if (match_of(k) >= 0) near.push_back({match_of(k), k});
+        LocalMotion& m = motion[j];
+        m.origin = ts.nodes[j].position;
+        m.anchor = ss.nodes[s].position;
+        m.rotation = fit_pairs(ss, ts, near, global, o.prior_weight);
+        const double rs = ss.nodes[s].radius, rt = ts.nodes[j].radius;
+        m.scale = rs > 0.0 && rt > 0.0 ? std::clamp(rs / rt, 1.0 / o.max_scale, o.max_scale) : 1.0;
+        m.source_node = s;
+        anchor[j] = j;
+        queue.push_back(j);
+    }
+    // Unmatched nodes follow the nearest matched node (by skeleton edges).
+    while (!queue.empty()) {
+        const int n = queue.front();
+        queue.pop_front();
+        for (int m : ts.node_neighbors[n])
+            if (anchor[m] < 0) {
+                anchor[m] = anchor[n];
+                queue.push_back(m);
+            }
+    }
+    // Source vertices with a labelled triangle near each source node, built when first needed.
+    // Only nodes with a counterpart count: a source part the target lacks (a tail) has none,
+    // and the target must not get it.
+    std::vector<char> labelled_vertex(source.vertex_count(), 0);
+    for (int t = 0; t < source.triangle_count(); ++t)
+        if (source_triangle_labels[t] >= 0)
+            for (int v : source.triangles[t]) labelled_vertex[v] = 1;
+    std::vector<std::vector<int>> candidates(ns);
+    std::vector<char> built(ns, 0);
+    auto candidates_of = [&](int s) -> const std::vector<int>& {
+        if (!built[s]) {
+            for (int k : nodes_within(ss, s, o.search_hops, mark, stamp++)) {
+                if (k >= static_cast<int>(c.source_node_match.size()) || c.source_node_match[k] < 0)
+                    continue;
+                for (int v : ss.nodes[k].vertices)
+                    if (v >= 0 && v < source.vertex_count() && labelled_vertex[v])
+                        candidates[s].push_back(v);
+            }
+            built[s] = 1;
+        }
+        return candidates[s];
+    };
+    auto node_of = [&](int v) {
+        const int n = v < static_cast<int>(ts.vertex_node.size()) ? ts.vertex_node[v] : -1;
+        return n >= 0 && n < nt ? anchor[n] : -1;
+    };
+    const auto areas = triangle_areas(target);
+    int carried = 0, extrapolated = 0;
+    double distance_sum = 0.0, area_sum = 0.0;
+    for (int t = 0; t < target.triangle_count(); ++t) {
+        // The centroid of the corners, each carried by the motion of its own node.
+        const auto& f = target.triangles[t];
+        Vec3 q = Vec3::Zero();
+        int first = -1, count = 0;
+        for (int v : f) {
+            const int a = node_of(v);
+            if (a < 0) continue;
+            q += motion[a].apply(target.positions[v]);
+            if (first < 0) first = a;
+            ++count;
+        }
+        if (count == 0) continue;
+        q /= count;
+        // The nearest candidate vertex, then the closest of its labelled triangles.
+        double best = std::numeric_limits<double>::infinity();
+        int nearest = -1;
+        for (int w : candidates_of(motion[first].source_node)) {
+            const double d = (source.positions[w] - q).squaredNorm();
+            if (d < best) best = d, nearest = w;
+        }
+        if (nearest < 0) continue;
+        best = std::numeric_limits<double>::infinity();
+        for (int k = stopo.vertex_triangle_start[nearest]; k < stopo.vertex_triangle_start[nearest + 1]; ++k) {
+            const int u = stopo.vertex_triangles[k];
+            if (source_triangle_labels[u] < 0) continue;
+            const auto& g = source.triangles[u];
+            const double d = (closest_point_on_triangle(q, source.positions[g[0]], source.positions[g[1]],
+                                                        source.positions[g[2]]) - q).squaredNorm();
+            if (d < best) best = d, out[t] = source_triangle_labels[u];
+        }
+        (ts.vertex_node[f[0]] >= 0 && anchor[ts.vertex_node[f[0]]] == ts.vertex_node[f[0]] ? carried : extrapolated) += 1;
+        distance_sum += areas[t] * std::sqrt(best);
+        area_sum += areas[t];
+    }
+    const double radius = rms_radius(source, stopo);
+    if (area_sum > 0.0 && radius > 0.0) result.residual = distance_sum / area_sum / radius;
+    report.set_counter("anchored.carried", carried);
+    report.set_counter("anchored.extrapolated", extrapolated);
+    return result;
+}
+
+}  // namespace segtransfer
