@@ -26,7 +26,7 @@ segtransfer_stage(proxy DEPS segtransfer_mesh PRIVATE_DEPS segtransfer_analysis 
                   OpenVDB::openvdb TBB::tbb)
 segtransfer_stage(transfer DEPS segtransfer_correspond segtransfer_align segtransfer_eval
                   segtransfer_proxy
-                  PRIVATE_DEPS TBB::tbb embree Boost::graph)
+                  PRIVATE_DEPS TBB::tbb embree Boost::graph nanoflann::nanoflann)
 
 target_compile_definitions(segtransfer_transfer PRIVATE
   SEGTRANSFER_PRESET_DIR="${PROJECT_SOURCE_DIR}/presets")

@@ -4,7 +4,11 @@
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/rotation.h"
 
+#include <nanoflann.hpp>
+
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -31,6 +35,20 @@ std::vector<int> nodes_within(const Skeleton& s, int start, int hops, std::vecto
     }
     return out;
 }
+
+// Source vertices for nanoflann, with the vertex index and owning node of each point.
+struct VertexCloud {
+    std::vector<Vec3> points;
+    std::vector<int> vertex, node;
+    std::size_t kdtree_get_point_count() const { return points.size(); }
+    double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][d]; }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const {
+        return false;
+    }
+};
+using VertexTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, VertexCloud>,
+                                                       VertexCloud, 3, std::uint32_t>;
 
 // x_source = anchor + scale * rotation * (x_target - origin).
 struct LocalMotion {
@@ -147,20 +165,51 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
     for (int t = 0; t < source.triangle_count(); ++t)
         if (source_triangle_labels[t] >= 0)
             for (int v : source.triangles[t]) labelled_vertex[v] = 1;
-    std::vector<std::vector<int>> candidates(ns);
+    // Allowed source nodes per anchor source node (matched, within search_hops), sorted; and a
+    // kd-tree over the eligible vertices (labelled, owned by a matched node). The nearest
+    // allowed vertex is the first allowed one among the tree's k nearest; only when none of
+    // them is allowed are the allowed nodes' vertices searched one by one (same answer).
+    std::vector<std::vector<int>> allowed(ns);
     std::vector<char> built(ns, 0);
-    auto candidates_of = [&](int s) -> const std::vector<int>& {
+    auto allowed_of = [&](int s) -> const std::vector<int>& {
         if (!built[s]) {
-            for (int k : nodes_within(ss, s, o.search_hops, mark, stamp++)) {
-                if (k >= static_cast<int>(c.source_node_match.size()) || c.source_node_match[k] < 0)
-                    continue;
-                for (int v : ss.nodes[k].vertices)
-                    if (v >= 0 && v < source.vertex_count() && labelled_vertex[v])
-                        candidates[s].push_back(v);
-            }
+            for (int k : nodes_within(ss, s, o.search_hops, mark, stamp++))
+                if (k < static_cast<int>(c.source_node_match.size()) && c.source_node_match[k] >= 0)
+                    allowed[s].push_back(k);
+            std::sort(allowed[s].begin(), allowed[s].end());
             built[s] = 1;
         }
-        return candidates[s];
+        return allowed[s];
+    };
+    VertexCloud cloud;
+    for (int k = 0; k < ns; ++k)
+        if (k < static_cast<int>(c.source_node_match.size()) && c.source_node_match[k] >= 0)
+            for (int v : ss.nodes[k].vertices)
+                if (v >= 0 && v < source.vertex_count() && labelled_vertex[v]) {
+                    cloud.points.push_back(source.positions[v]);
+                    cloud.vertex.push_back(v);
+                    cloud.node.push_back(k);
+                }
+    if (cloud.points.empty()) return result;
+    const VertexTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    constexpr int kNearest = 8;
+    auto nearest_allowed = [&](int s, const Vec3& q) {
+        const auto& nodes = allowed_of(s);
+        std::array<std::uint32_t, kNearest> index{};
+        std::array<double, kNearest> d2{};
+        const size_t found = tree.knnSearch(q.data(), kNearest, index.data(), d2.data());
+        for (size_t i = 0; i < found; ++i)
+            if (std::binary_search(nodes.begin(), nodes.end(), cloud.node[index[i]]))
+                return cloud.vertex[index[i]];
+        double best = std::numeric_limits<double>::infinity();
+        int nearest = -1;
+        for (int k : nodes)
+            for (int w : ss.nodes[k].vertices) {
+                if (w < 0 || w >= source.vertex_count() || !labelled_vertex[w]) continue;
+                const double d = (source.positions[w] - q).squaredNorm();
+                if (d < best) best = d, nearest = w;
+            }
+        return nearest;
     };
     auto node_of = [&](int v) {
         const int n = v < static_cast<int>(ts.vertex_node.size()) ? ts.vertex_node[v] : -1;
@@ -184,14 +233,9 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
         if (count == 0) continue;
         q /= count;
         // The nearest candidate vertex, then the closest of its labelled triangles.
-        double best = std::numeric_limits<double>::infinity();
-        int nearest = -1;
-        for (int w : candidates_of(motion[first].source_node)) {
-            const double d = (source.positions[w] - q).squaredNorm();
-            if (d < best) best = d, nearest = w;
-        }
+        const int nearest = nearest_allowed(motion[first].source_node, q);
         if (nearest < 0) continue;
-        best = std::numeric_limits<double>::infinity();
+        double best = std::numeric_limits<double>::infinity();
         for (int k = stopo.vertex_triangle_start[nearest]; k < stopo.vertex_triangle_start[nearest + 1]; ++k) {
             const int u = stopo.vertex_triangles[k];
             if (source_triangle_labels[u] < 0) continue;
