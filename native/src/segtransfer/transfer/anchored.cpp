@@ -100,39 +100,18 @@ double rms_radius(const Mesh& mesh, const MeshTopology& topo) {
     return std::sqrt(sum / area);
 }
 
-}  // namespace
-
-AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
-                              const Skeleton& ss, const std::vector<int>& source_triangle_labels,
-                              const Mesh& target, const Skeleton& ts, const Correspondence& c,
-                                      const AnchoredOptions& o, Report& report) {
-    if (o.fit_hops < 0 || o.search_hops < 0)
-        throw InputError("anchored.fit_hops and anchored.search_hops must be >= 0");
-    if (!(o.prior_weight >= 0.0)) throw InputError("anchored.prior_weight must be >= 0");
-    if (!(o.max_scale >= 1.0)) throw InputError("anchored.max_scale must be >= 1");
-    if (static_cast<int>(source_triangle_labels.size()) != source.triangle_count())
-        throw InputError("anchored labels need one label per source triangle");
-    const int nt = ts.node_count(), ns = ss.node_count();
-    auto match_of = [&](int j) {
-        const int s = j < static_cast<int>(c.target_node_match.size()) ? c.target_node_match[j] : -1;
-        return s >= 0 && s < ns ? s : -1;
-    };
-    std::vector<std::array<int, 2>> all;
-    for (int j = 0; j < nt; ++j)
-        if (match_of(j) >= 0) all.push_back({match_of(j), j});
-    AnchoredLabels result;
-    result.residual = std::numeric_limits<double>::quiet_NaN();
-    std::vector<int>& out = result.triangle_labels;
-    out.assign(target.triangle_count(), -1);
-    if (all.empty()) return result;
+// The motion of every matched target node (`all`: its (source, target) node pairs), and per
+// target node the matched node whose motion it follows (itself, the nearest matched node by
+// skeleton edges, or -1 in a component with none).
+template <class MatchOf>
+void node_motions(const Skeleton& ss, const Skeleton& ts, const std::vector<std::array<int, 2>>& all,
+                  const MatchOf& match_of, const AnchoredOptions& o, std::vector<int>& mark,
+                  int& stamp, std::vector<LocalMotion>& motion, std::vector<int>& anchor) {
     const Eigen::Matrix3d global =
         all.size() >= 3 ? fit_pairs(ss, ts, all, Eigen::Matrix3d::Identity(), 0.0)
                         : Eigen::Matrix3d::Identity();
-    // The motion of every matched target node.
-    std::vector<int> mark(std::max(nt, ns), -1);
-    int stamp = 0;
-    std::vector<LocalMotion> motion(nt);
-    std::vector<int> anchor(nt, -1);  // the matched node whose motion a node follows
+    motion.assign(ts.node_count(), LocalMotion{});
+    anchor.assign(ts.node_count(), -1);
     std::deque<int> queue;
     for (const auto& [s, j] : all) {
         std::vector<std::array<int, 2>> near;
@@ -158,6 +137,38 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
                 queue.push_back(m);
             }
     }
+}
+
+}  // namespace
+
+AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
+                              const Skeleton& ss, const std::vector<int>& source_triangle_labels,
+                              const Mesh& target, const Skeleton& ts, const Correspondence& c,
+                              const AnchoredOptions& o, Report& report) {
+    if (o.fit_hops < 0 || o.search_hops < 0)
+        throw InputError("anchored.fit_hops and anchored.search_hops must be >= 0");
+    if (!(o.prior_weight >= 0.0)) throw InputError("anchored.prior_weight must be >= 0");
+    if (!(o.max_scale >= 1.0)) throw InputError("anchored.max_scale must be >= 1");
+    if (static_cast<int>(source_triangle_labels.size()) != source.triangle_count())
+        throw InputError("anchored labels need one label per source triangle");
+    const int nt = ts.node_count(), ns = ss.node_count();
+    auto match_of = [&](int j) {
+        const int s = j < static_cast<int>(c.target_node_match.size()) ? c.target_node_match[j] : -1;
+        return s >= 0 && s < ns ? s : -1;
+    };
+    std::vector<std::array<int, 2>> all;
+    for (int j = 0; j < nt; ++j)
+        if (match_of(j) >= 0) all.push_back({match_of(j), j});
+    AnchoredLabels result;
+    result.residual = std::numeric_limits<double>::quiet_NaN();
+    std::vector<int>& out = result.triangle_labels;
+    out.assign(target.triangle_count(), -1);
+    if (all.empty()) return result;
+    std::vector<int> mark(std::max(nt, ns), -1);
+    int stamp = 0;
+    std::vector<LocalMotion> motion;
+    std::vector<int> anchor;
+    node_motions(ss, ts, all, match_of, o, mark, stamp, motion, anchor);
     // Source vertices with a labelled triangle near each source node, built when first needed.
     // Only nodes with a counterpart count: a source part the target lacks (a tail) has none,
     // and the target must not get it.
