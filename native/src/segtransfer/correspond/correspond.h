@@ -116,10 +116,6 @@ Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& f
 nlohmann::json correspondence_to_json(const Skeleton& source, const Skeleton& target,
                                       const Correspondence& c);
 
-//! Per mesh vertex: the label of most of its triangles (the smallest on a tie; -1 where none of
-//! them is labelled). `triangle_labels` per triangle.
-std::vector<int> majority_vertex_labels(const Mesh& mesh, const std::vector<int>& triangle_labels);
-
 //! Per skeleton node: the label covering most of its owned vertices (a vertex takes the label
 //! of the most of its triangles; -1 where none is labelled). `triangle_labels` per triangle.
 std::vector<int> majority_node_labels(const Skeleton& skeleton, const Mesh& mesh,

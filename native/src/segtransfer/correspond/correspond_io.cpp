@@ -65,8 +65,7 @@ int top_vote(const std::map<int, int>& m) {
     return best;
 }
 
-}  // namespace
-
+// Per mesh vertex: the label of most of its triangles (-1 where none of them is labelled).
 std::vector<int> majority_vertex_labels(const Mesh& mesh, const std::vector<int>& triangle_labels) {
     std::vector<std::map<int, int>> votes(mesh.vertex_count());
     for (int t = 0; t < mesh.triangle_count() && t < static_cast<int>(triangle_labels.size()); ++t)
@@ -76,6 +75,8 @@ std::vector<int> majority_vertex_labels(const Mesh& mesh, const std::vector<int>
     for (int v = 0; v < mesh.vertex_count(); ++v) vertex_label[v] = top_vote(votes[v]);
     return vertex_label;
 }
+
+}  // namespace
 
 std::vector<int> majority_node_labels(const Skeleton& skeleton, const Mesh& mesh,
                                       const std::vector<int>& triangle_labels) {

@@ -234,11 +234,15 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
         const auto& f = target.triangles[t];
         Vec3 q = Vec3::Zero();
         int first = -1, count = 0;
+        bool own_motion = false;  // the first carried corner's node matched itself
         for (int v : f) {
             const int a = node_of(v);
             if (a < 0) continue;
             q += motion[a].apply(target.positions[v]);
-            if (first < 0) first = a;
+            if (first < 0) {
+                first = a;
+                own_motion = a == ts.vertex_node[v];
+            }
             ++count;
         }
         if (count == 0) continue;
@@ -255,7 +259,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
                                                         source.positions[g[2]]) - q).squaredNorm();
             if (d < best) best = d, out[t] = source_triangle_labels[u];
         }
-        (ts.vertex_node[f[0]] >= 0 && anchor[ts.vertex_node[f[0]]] == ts.vertex_node[f[0]] ? carried : extrapolated) += 1;
+        (own_motion ? carried : extrapolated) += 1;
         distance_sum += areas[t] * std::sqrt(best);
         area_sum += areas[t];
     }
