@@ -11,3 +11,6 @@ if(bench_sources)
   set_target_properties(segtransfer_microbench PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endif()
+
+# CGAL comparison program, only where CGAL is installed (the folder checks and skips).
+add_subdirectory(cgal)
