@@ -69,6 +69,40 @@ TEST(MspGradient, DoesNotChangeWithScale) {
         EXPECT_NEAR(a.msp_gradient[v], b.msp_gradient[v], 1e-6 * (1.0 + a.msp_gradient[v]));
 }
 
+// Large meshes evaluate the gradient at spaced vertices and fill in the rest: where the ball
+// spans many edges that must stay close to the gradient evaluated everywhere. (On the rounded
+// ends, where the MSP of neighbouring vertices jumps, single vertices differ by up to a fifth
+// of the peak; the 99th percentile is taken over the rod's sides.)
+TEST(MspGradient, SpacedEvaluationFollowsTheFullOne) {
+    const Mesh m = test::stepped_rod(0.5, 1.0, 2.0, 0.5, 96);
+    const MeshTopology topo = build_topology(m);
+    Report report;
+    const SurfaceFunctions f = analyse_surface(m, AnalysisOptions{}, Progress(), report);
+    const double radius = 10.0 * topo.mean_edge_length;
+    const std::vector<double> full = compute_msp_gradient(m, topo, f.msp, radius, Progress(), 0);
+    const double peak = *std::max_element(full.begin(), full.end());
+    ASSERT_GT(peak, 0.1);
+    auto step_peak = [&](const std::vector<double>& g) {
+        double best = 0.0;
+        for (int v = 0; v < m.vertex_count(); ++v)
+            if (std::abs(m.positions[v].z()) < 0.5) best = std::max(best, g[v]);
+        return best;
+    };
+    for (int hops : {1, 2}) {
+        const std::vector<double> spaced = compute_msp_gradient(m, topo, f.msp, radius, Progress(), hops);
+        std::vector<double> errors;
+        double mean_error = 0.0;
+        for (int v = 0; v < m.vertex_count(); ++v) {
+            mean_error += std::abs(spaced[v] - full[v]) / m.vertex_count();
+            if (std::abs(m.positions[v].z()) < 2.0) errors.push_back(std::abs(spaced[v] - full[v]));
+        }
+        std::sort(errors.begin(), errors.end());
+        EXPECT_LT(mean_error, 0.02 * peak) << hops << " hops";
+        EXPECT_LT(errors[errors.size() * 99 / 100], 0.1 * peak) << hops << " hops";
+        EXPECT_NEAR(step_peak(spaced), step_peak(full), 0.1 * step_peak(full)) << hops << " hops";
+    }
+}
+
 TEST(Feature, SharpBoxEdgesAreOneAndFacesZero) {
     const Mesh m = test::box(1.0, 1.0, 1.0, 6);
     const MeshTopology topo = build_topology(m);

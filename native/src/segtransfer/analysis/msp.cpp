@@ -1,12 +1,13 @@
 #include "segtransfer/analysis/msp.h"
 
+#include "segtransfer/analysis/vertex_sampling.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <queue>
 #include <string>
 
 namespace segtransfer {
@@ -295,83 +296,6 @@ SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, cons
     return out;
 }
 
-namespace {
-
-// Vertices to trace: all (hops <= 0), or a maximal set of vertices more than `hops` edges apart
-// chosen greedily in index order (deterministic, and unchanged by rigid motions).
-std::vector<char> traced_vertices(const MeshTopology& topo, int nv, int hops) {
-    std::vector<char> traced(nv, 1);
-    if (hops <= 0) return traced;
-    std::fill(traced.begin(), traced.end(), 0);
-    std::vector<int> blocked(nv, 0);  // 1 + hop distance to the nearest traced vertex, 0 = none
-    std::vector<int> frontier, next;
-    for (int v = 0; v < nv; ++v) {
-        if (blocked[v]) continue;
-        traced[v] = 1;
-        blocked[v] = 1;
-        frontier.assign(1, v);
-        for (int h = 1; h <= hops && !frontier.empty(); ++h) {
-            next.clear();
-            for (int a : frontier)
-                for (int k = topo.vertex_neighbor_start[a]; k < topo.vertex_neighbor_start[a + 1]; ++k) {
-                    const int b = topo.vertex_neighbors[k];
-                    if (blocked[b] == 0 || blocked[b] > h + 1) {
-                        blocked[b] = h + 1;
-                        next.push_back(b);
-                    }
-                }
-            frontier.swap(next);
-        }
-    }
-    return traced;
-}
-
-// Gives every vertex without a value the mean of the values of its ring neighbours that have
-// one, in breadth-first order from the known vertices. Returns how many stay unknown (pieces
-// of the mesh without any known vertex).
-int fill_from_neighbours(const MeshTopology& topo, std::vector<char>& known, MspValues& out) {
-    const int nv = static_cast<int>(known.size());
-    std::queue<int> queue;
-    std::vector<char> queued(nv, 0);
-    for (int v = 0; v < nv; ++v) {
-        if (known[v]) continue;
-        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k)
-            if (known[topo.vertex_neighbors[k]]) {
-                queue.push(v);
-                queued[v] = 1;
-                break;
-            }
-    }
-    while (!queue.empty()) {
-        const int v = queue.front();
-        queue.pop();
-        double perimeter = 0.0, inscribed = 0.0, depth = 0.0;
-        int count = 0, depth_count = 0, nearest = -1;
-        for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
-            const int nb = topo.vertex_neighbors[k];
-            if (known[nb]) {
-                perimeter += out.perimeter[nb];
-                inscribed += out.inscribed[nb];
-                if (std::isfinite(out.depth[nb])) depth += out.depth[nb], ++depth_count;
-                if (nearest < 0) nearest = nb;
-                ++count;
-            } else if (!queued[nb]) {
-                queued[nb] = 1;
-                queue.push(nb);
-            }
-        }
-        if (count == 0) continue;  // cannot happen: it was queued from a known neighbour
-        out.perimeter[v] = perimeter / count;
-        out.inscribed[v] = inscribed / count;
-        out.depth[v] = depth_count > 0 ? depth / depth_count : kInf;
-        out.plane_normal[v] = out.plane_normal[nearest];
-        known[v] = 1;
-    }
-    return static_cast<int>(std::count(known.begin(), known.end(), 0));
-}
-
-}  // namespace
-
 int msp_skip_hops_for(int vertex_count, int requested) {
     if (requested >= 0) return requested;
     if (vertex_count < 8000) return 0;
@@ -390,7 +314,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
     out.plane_normal.assign(nv, Vec3::Zero());
     std::vector<char> open(nv, 0);
     std::atomic<bool> cancelled{false};
-    const std::vector<char> traced = traced_vertices(topo, nv, skip_hops);
+    const std::vector<char> traced = spaced_vertices(topo, nv, skip_hops);
     out.traced_vertices = static_cast<int>(std::count(traced.begin(), traced.end(), 1));
 
     // Precomputed rotation steps (planes repeat after 180 degrees).
@@ -460,7 +384,20 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
         known[v] = std::isfinite(out.perimeter[v]);
         if (traced[v] && !known[v]) ++out.unresolved_vertices;
     }
-    const int left = fill_from_neighbours(topo, known, out);
+    const int left = fill_breadth_first(topo, known, [&](int v, const std::vector<int>& nbs) {
+        double perimeter = 0.0, inscribed = 0.0, depth = 0.0;
+        int depth_count = 0;
+        for (int nb : nbs) {
+            perimeter += out.perimeter[nb];
+            inscribed += out.inscribed[nb];
+            if (std::isfinite(out.depth[nb])) depth += out.depth[nb], ++depth_count;
+        }
+        const double count = static_cast<double>(nbs.size());
+        out.perimeter[v] = perimeter / count;
+        out.inscribed[v] = inscribed / count;
+        out.depth[v] = depth_count > 0 ? depth / depth_count : kInf;
+        out.plane_normal[v] = out.plane_normal[nbs.front()];
+    });
     if (left > 0) {
         std::vector<double> component_area(topo.component_count, 0.0);
         for (int v = 0; v < nv; ++v) component_area[topo.vertex_component[v]] += topo.vertex_areas[v];

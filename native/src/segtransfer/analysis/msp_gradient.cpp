@@ -1,6 +1,9 @@
 #include "segtransfer/analysis/msp_gradient.h"
 
+#include "segtransfer/analysis/vertex_sampling.h"
+
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -29,16 +32,24 @@ double inside_length(const Vec3& a, const Vec3& b, const Vec3& c, double r) {
 
 std::vector<double> compute_msp_gradient(const Mesh& mesh, const MeshTopology& topo,
                                          const std::vector<double>& msp, double radius,
-                                         const Progress& progress) {
+                                         const Progress& progress, int skip_hops) {
     const int nv = mesh.vertex_count();
     const double r = std::max(radius, 1.5 * topo.mean_edge_length);
     const double r2 = r * r;
     std::vector<double> out(nv, 0.0);
+    std::vector<char> evaluated = spaced_vertices(topo, nv, skip_hops);
+    struct Scratch {
+        std::vector<int> stamp, stack;
+    };
+    tbb::enumerable_thread_specific<Scratch> scratch;
     tbb::parallel_for(tbb::blocked_range<int>(0, nv, 256), [&](const tbb::blocked_range<int>& range) {
         if (progress.cancelled()) return;
-        std::vector<int> stamp(nv, -1);
-        std::vector<int> stack;
+        Scratch& s = scratch.local();
+        if (s.stamp.empty()) s.stamp.assign(nv, -1);
+        std::vector<int>& stamp = s.stamp;
+        std::vector<int>& stack = s.stack;
         for (int p = range.begin(); p < range.end(); ++p) {
+            if (!evaluated[p]) continue;
             const Vec3& c = mesh.positions[p];
             Vec3 sum = Vec3::Zero();
             double area = 0.0;
@@ -77,6 +88,12 @@ std::vector<double> compute_msp_gradient(const Mesh& mesh, const MeshTopology& t
         }
     });
     progress.check();
+    if (skip_hops > 0)
+        fill_breadth_first(topo, evaluated, [&](int v, const std::vector<int>& nbs) {
+            double sum = 0.0;
+            for (int nb : nbs) sum += out[nb];
+            out[v] = sum / static_cast<double>(nbs.size());
+        });
     return out;
 }
 

@@ -17,8 +17,11 @@ namespace segtransfer {
 //! `radius` is in mesh units and is raised to 1.5 mean edge lengths where the mesh is coarser,
 //! so B always holds p's ring. A linear function f = g.x has a value proportional to |g|; the
 //! result is dimensionless (it does not change when the mesh is scaled).
+//! With skip_hops = k > 0 the sum is evaluated only at a maximal set of vertices more than k
+//! edges apart (spaced_vertices) and the others take the mean of their evaluated neighbours,
+//! breadth first; the caller keeps k small against the ball (see analyse_surface).
 std::vector<double> compute_msp_gradient(const Mesh& mesh, const MeshTopology& topo,
                                          const std::vector<double>& msp, double radius,
-                                         const Progress& progress);
+                                         const Progress& progress, int skip_hops = 0);
 
 }  // namespace segtransfer

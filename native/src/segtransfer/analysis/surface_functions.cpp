@@ -7,6 +7,7 @@
 #include "segtransfer/analysis/msp_gradient.h"
 #include "segtransfer/core/errors.h"
 
+#include <algorithm>
 #include <string>
 
 namespace segtransfer {
@@ -33,9 +34,9 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
                         " vertices have no normal (isolated, or only in zero-area faces)",
                     "mesh");
     progress.report(0.0, "MSP");
+    const int hops = msp_skip_hops_for(mesh.vertex_count(), options.msp_skip_hops);
     {
         StageTimer timer(report, "analysis.msp");
-        const int hops = msp_skip_hops_for(mesh.vertex_count(), options.msp_skip_hops);
         MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report, hops);
         report.set_counter("analysis.msp_traced_vertices", msp.traced_vertices);
         out.msp = std::move(msp.perimeter);
@@ -48,8 +49,15 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
     progress.report(0.6, "MSP gradient");
     {
         StageTimer timer(report, "analysis.msp_gradient");
-        out.msp_gradient = compute_msp_gradient(mesh, topo, out.msp,
-                                                options.gradient_radius * topo.bbox_diagonal, progress);
+        // Evaluated at spaced vertices only where the ball spans at least three mean edges per
+        // hop of the spacing (large meshes), and never more sparsely than the MSP itself.
+        const double radius = options.gradient_radius * topo.bbox_diagonal;
+        const int gradient_hops =
+            topo.mean_edge_length > 0.0
+                ? std::clamp(static_cast<int>(radius / (3.0 * topo.mean_edge_length)), 0, hops)
+                : 0;
+        report.set_counter("analysis.msp_gradient_skip_hops", gradient_hops);
+        out.msp_gradient = compute_msp_gradient(mesh, topo, out.msp, radius, progress, gradient_hops);
     }
     progress.report(0.7, "AGD");
     {
