@@ -50,11 +50,17 @@ bool render_picture(const std::string& json_path, const std::string& png_path) {
         for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
         return q + "'";
     };
-    // The first python3 on PATH may lack matplotlib (a venv); the system one often has it.
+    // The project's .venv (tools/setup.sh installs matplotlib there) beside the tools folder
+    // first; then the first python3 on PATH, which may lack matplotlib; then the system one.
+    std::vector<std::string> pythons;
+    const fs::path venv_python = script.parent_path().parent_path() / ".venv" / "bin" / "python";
+    if (fs::exists(venv_python, ec)) pythons.push_back(quote(venv_python.string()));
+    pythons.push_back("python3");
+    pythons.push_back("/usr/bin/python3");
     int rc = -1;
-    for (const char* python : {"python3", "/usr/bin/python3"}) {
-        const std::string cmd = std::string(python) + " " + quote(script.string()) + " " +
-                                quote(json_path) + " " + quote(png_path) + " 2>/dev/null";
+    for (const std::string& python : pythons) {
+        const std::string cmd = python + " " + quote(script.string()) + " " + quote(json_path) +
+                                " " + quote(png_path) + " 2>/dev/null";
         rc = std::system(cmd.c_str());
         if (rc == 0) break;
     }
