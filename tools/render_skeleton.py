@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
 """Draws a skeleton or a skeleton correspondence written by the segtransfer CLI to a PNG.
 
-    python3 tools/render_skeleton.py FILE.json OUT.png
+    python3 tools/render_skeleton.py FILE.json OUT.png [--mesh MESH.off [--mesh MESH2.off]]
 
 FILE.json is the output of ``segtransfer skeleton`` (one skeleton: links as lines, junctions
 and terminals as dots) or of ``segtransfer match`` (source and target side by side; matched
-nodes drawn in the same colour on both sides, unmatched ones in grey). Needs matplotlib; exits
-with status 3 and a message when it is missing.
+nodes drawn in the same colour on both sides, unmatched ones in grey). Each ``--mesh`` (OFF;
+the CLI passes the meshes it read) is drawn translucent behind its skeleton, in the order of
+the panels, and the view looks along the mesh's thinnest principal axis. Needs matplotlib;
+exits with status 3 and a message when it is missing.
 """
 
 from __future__ import annotations
@@ -28,7 +30,35 @@ def _axes_equal(ax, points):
     ax.set_zlim(centre[2] - half, centre[2] + half)
 
 
-def _draw(ax, skeleton, colours, title):
+def _view_along_thinnest_axis(ax, points):
+    """Elevation and azimuth looking along the principal axis of least spread."""
+    import numpy as np
+
+    p = np.asarray(points, dtype=float)
+    if len(p) < 3:
+        return
+    _, vectors = np.linalg.eigh(np.cov((p - p.mean(axis=0)).T))
+    d = vectors[:, 0]
+    if d[1] > 0:  # look from the side the scene's -y faces, as matplotlib's default does
+        d = -d
+    ax.view_init(elev=float(np.degrees(np.arcsin(np.clip(d[2], -1, 1)))),
+                 azim=float(np.degrees(np.arctan2(d[1], d[0]))))
+
+
+def _draw_mesh(ax, path):
+    """The mesh translucent (a subset of at most 6000 triangles); returns its vertices."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+    from skeleton_gallery import read_off
+
+    v, faces = read_off(path)
+    if len(faces):
+        ax.add_collection3d(Poly3DCollection(v[faces], alpha=0.10, facecolor=(0.55, 0.6, 0.7),
+                                             edgecolor="none"))
+    return v
+
+
+def _draw(ax, skeleton, colours, title, mesh=None):
+    vertices = _draw_mesh(ax, mesh) if mesh else None
     nodes = [n["position"] for n in skeleton["nodes"]]
     degree = [0] * len(nodes)
     for link in skeleton["links"]:
@@ -46,7 +76,9 @@ def _draw(ax, skeleton, colours, title):
             ax.scatter(*p, color=colour, s=size, depthshade=False)
     ax.set_title(title, fontsize=9)
     ax.set_axis_off()
-    _axes_equal(ax, nodes)
+    frame = vertices if vertices is not None and len(vertices) else nodes
+    _axes_equal(ax, frame)
+    _view_along_thinnest_axis(ax, frame)
 
 
 def _match_colours(data):
@@ -72,9 +104,18 @@ def _match_colours(data):
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 3:
+    args, meshes = [], []
+    rest = list(argv[1:])
+    while rest:
+        a = rest.pop(0)
+        if a == "--mesh" and rest:
+            meshes.append(rest.pop(0))
+        else:
+            args.append(a)
+    if len(args) != 2 or len(meshes) > 2:
         print(__doc__.strip(), file=sys.stderr)
         return 2
+    meshes += [None] * (2 - len(meshes))
     try:
         import matplotlib
 
@@ -83,21 +124,21 @@ def main(argv: list[str]) -> int:
     except ImportError:
         print("render_skeleton.py: matplotlib is not installed; no picture", file=sys.stderr)
         return 3
-    with open(argv[1], encoding="utf-8") as f:
+    with open(args[0], encoding="utf-8") as f:
         data = json.load(f)
     if "source" in data and "target" in data:
         fig = plt.figure(figsize=(10, 5))
         src, tgt = _match_colours(data)
-        _draw(fig.add_subplot(1, 2, 1, projection="3d"), data["source"], src, "source")
+        _draw(fig.add_subplot(1, 2, 1, projection="3d"), data["source"], src, "source", meshes[0])
         _draw(fig.add_subplot(1, 2, 2, projection="3d"), data["target"], tgt,
               f"target ({len(data['link_pairs'])} link pairs, "
-              f"{data['tree_nodes_explored']} tree nodes)")
+              f"{data['tree_nodes_explored']} tree nodes)", meshes[1])
     else:
         fig = plt.figure(figsize=(5, 5))
         _draw(fig.add_subplot(1, 1, 1, projection="3d"), data, None,
-              f"{len(data['nodes'])} nodes, {len(data['links'])} links")
+              f"{len(data['nodes'])} nodes, {len(data['links'])} links", meshes[0])
     fig.tight_layout()
-    fig.savefig(argv[2], dpi=120)
+    fig.savefig(args[1], dpi=120)
     return 0
 
 

@@ -58,7 +58,7 @@ void run_pair(const MatchArgs& a) {
     nlohmann::json j = correspondence_to_json(s.skeleton, t.skeleton, c);
     j["report"] = report.to_json();
     write_text_file_atomic(a.out, j.dump(1) + "\n");
-    if (!a.picture.empty()) render_picture(a.out, a.picture);
+    if (!a.picture.empty()) render_picture(a.out, a.picture, {&s.mesh, &t.mesh});
     std::printf("%zu key node pairs, %zu link pairs, unmatched links %zu source / %zu target, "
                 "%d tree nodes, %.1f ms%s -> %s\n",
                 c.key_pairs.size(), c.link_pairs.size(), c.unmatched_source_links.size(),

@@ -20,11 +20,41 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace segtransfer::cli {
 
-//! Runs tools/render_skeleton.py on a JSON file written by `skeleton` or `match`; prints why
-//! when it cannot (no python3, no matplotlib) and returns false.
-bool render_picture(const std::string& json_path, const std::string& png_path) {
+namespace {
+
+// A temporary OFF copy of the (intake-cleaned) mesh for the picture's translucent backdrop;
+// removed when it goes out of scope.
+struct BackdropFile {
+    std::filesystem::path path;
+    BackdropFile(const Mesh& mesh, const std::string& png_path, int index) {
+        PolygonSoup soup;
+        soup.positions = mesh.positions;
+        for (const auto& t : mesh.triangles) soup.indices.insert(soup.indices.end(), t.begin(), t.end());
+        soup.sizes.assign(mesh.triangles.size(), 3);
+        path = std::filesystem::temp_directory_path() /
+               ("segtransfer_backdrop_" + std::to_string(::getpid()) + "_" + std::to_string(index) + "_" +
+                std::filesystem::path(png_path).stem().string() + ".off");
+        write_mesh_file(path.string(), soup);
+    }
+    ~BackdropFile() {
+        std::error_code ec;
+        std::filesystem::remove(path, ec);
+    }
+    BackdropFile(const BackdropFile&) = delete;
+    BackdropFile& operator=(const BackdropFile&) = delete;
+};
+
+}  // namespace
+
+//! Runs tools/render_skeleton.py on a JSON file written by `skeleton` or `match`, with the
+//! meshes (one, or source and target) drawn translucent behind the skeletons; prints why when
+//! it cannot (no python3, no matplotlib) and returns false.
+bool render_picture(const std::string& json_path, const std::string& png_path,
+                    const std::vector<const Mesh*>& meshes) {
     namespace fs = std::filesystem;
     std::vector<fs::path> candidates;
     if (const char* env = std::getenv("SEGTRANSFER_TOOLS")) candidates.emplace_back(env);
@@ -57,10 +87,22 @@ bool render_picture(const std::string& json_path, const std::string& png_path) {
     if (fs::exists(venv_python, ec)) pythons.push_back(quote(venv_python.string()));
     pythons.push_back("python3");
     pythons.push_back("/usr/bin/python3");
+    std::vector<std::unique_ptr<BackdropFile>> backdrops;
+    std::string mesh_args;
+    try {
+        for (const Mesh* m : meshes) {
+            backdrops.push_back(std::make_unique<BackdropFile>(*m, png_path, static_cast<int>(backdrops.size())));
+            mesh_args += " --mesh " + quote(backdrops.back()->path.string());
+        }
+    } catch (const std::exception& e) {  // the picture is drawn without the mesh then
+        std::cerr << "segtransfer: picture without the mesh: " << e.what() << "\n";
+        backdrops.clear();
+        mesh_args.clear();
+    }
     int rc = -1;
     for (const std::string& python : pythons) {
         const std::string cmd = python + " " + quote(script.string()) + " " + quote(json_path) +
-                                " " + quote(png_path) + " 2>/dev/null";
+                                " " + quote(png_path) + mesh_args + " 2>/dev/null";
         rc = std::system(cmd.c_str());
         if (rc == 0) break;
     }
@@ -102,7 +144,7 @@ void run_skeleton(const SkeletonArgs& a) {
     j["report"] = report.to_json();
     write_text_file_atomic(a.out, j.dump(1) + "\n");
     if (!a.obj.empty()) write_skeleton_obj(a.obj, s.skeleton);
-    if (!a.picture.empty()) render_picture(a.out, a.picture);
+    if (!a.picture.empty()) render_picture(a.out, a.picture, {&s.mesh});
     int junctions = 0, terminals = 0;
     for (int n = 0; n < s.skeleton.node_count(); ++n)
         junctions += s.skeleton.is_junction(n), terminals += s.skeleton.is_terminal(n);

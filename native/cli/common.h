@@ -51,9 +51,11 @@ struct Skeletonised {
 Skeletonised skeletonise(const std::string& path, const TransferOptions& o, const Progress& progress,
                          Report& report);
 
-//! Runs tools/render_skeleton.py on a JSON file written by `skeleton` or `match`; false (with a
-//! message on stderr) when Python or matplotlib is missing.
-bool render_picture(const std::string& json_path, const std::string& png_path);
+//! Runs tools/render_skeleton.py on a JSON file written by `skeleton` or `match`, the meshes
+//! (one, or source and target) drawn translucent behind; false (with a message on stderr) when
+//! Python or matplotlib is missing.
+bool render_picture(const std::string& json_path, const std::string& png_path,
+                    const std::vector<const Mesh*>& meshes);
 
 //! File name without folders and without the extension (`a/b/12.off` -> `12`).
 std::string file_stem(const std::string& path);

@@ -1,0 +1,75 @@
+"""The skeleton pictures of the CLI (`segtransfer skeleton|match --picture`): the skeleton drawn
+over the translucent mesh, and no temporary file left behind."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import blob
+
+ROOT = Path(__file__).resolve().parents[3]
+RENDER = ROOT / "tools" / "render_skeleton.py"
+
+matplotlib = pytest.importorskip("matplotlib")
+
+
+@pytest.fixture(scope="module")
+def cli():
+    path = os.environ.get("SEGTRANSFER_BIN") or str(ROOT / "build" / "release" / "bin" / "segtransfer")
+    if not Path(path).is_file():
+        pytest.skip(f"no CLI binary at {path} (set SEGTRANSFER_BIN)")
+    return path
+
+
+def write_off(path: Path, positions, indices, sizes):
+    lines = ["OFF", f"{len(positions)} {len(sizes)} 0"]
+    lines += [" ".join(f"{c:.6f}" for c in p) for p in positions]
+    at = 0
+    for k in sizes:
+        lines.append(" ".join(str(i) for i in [k, *indices[at:at + k]]))
+        at += k
+    path.write_text("\n".join(lines) + "\n")
+
+
+def inked(png: Path) -> int:
+    """Pixels that are not (nearly) white."""
+    from matplotlib import image
+
+    rgb = image.imread(str(png))[:, :, :3]
+    return int((rgb.min(axis=2) < 0.97).sum())
+
+
+@pytest.fixture(scope="module")
+def mesh_file(tmp_path_factory):
+    positions, indices, sizes, _ = blob()
+    path = tmp_path_factory.mktemp("pictures") / "blob.off"
+    write_off(path, positions, indices, sizes)
+    return path
+
+
+def test_skeleton_picture_shows_the_mesh_and_leaves_no_file(cli, mesh_file, tmp_path):
+    before = set(Path(tempfile.gettempdir()).glob("segtransfer_backdrop_*"))
+    out, png = tmp_path / "s.json", tmp_path / "s.png"
+    run = subprocess.run([cli, "skeleton", str(mesh_file), "--out", str(out), "--picture", str(png)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert "no picture" not in run.stderr, run.stderr
+    assert png.is_file()
+    assert set(Path(tempfile.gettempdir()).glob("segtransfer_backdrop_*")) == before
+    # The same skeleton drawn without the mesh has far less ink: the backdrop is there.
+    bare = tmp_path / "bare.png"
+    subprocess.run([sys.executable, str(RENDER), str(out), str(bare)], check=True, timeout=120)
+    assert inked(png) > 2 * inked(bare)
+
+
+def test_renderer_refuses_bad_arguments(mesh_file, tmp_path):
+    run = subprocess.run([sys.executable, str(RENDER), "only_one_argument.json"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 2 and "render_skeleton.py" in run.stderr
