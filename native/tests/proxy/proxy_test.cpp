@@ -146,7 +146,9 @@ TEST(Proxy, CapsuleWithHoleGetsClosedVolumeProxy) {
     for (size_t t = 0; t < open.triangles.size(); ++t) open.triangle_polygon[t] = static_cast<int>(t);
     open.polygon_count = open.triangle_count();
     Report report;
-    const Proxy p = make_proxy(open, {}, Progress(), report);
+    ProxyOptions volume;  // the hole is small enough for the repaired path (tested below)
+    volume.repair = false;
+    const Proxy p = make_proxy(open, volume, Progress(), report);
     EXPECT_TRUE(p.used);
     EXPECT_EQ(p.path, "volume");
     EXPECT_NE(p.reason.find("open boundary edges"), std::string::npos) << p.reason;
@@ -165,6 +167,103 @@ TEST(Proxy, CapsuleWithHoleGetsClosedVolumeProxy) {
     EXPECT_GT(p.voxel_size, ProxyOptions{}.voxel_ratio * bounding_box_diagonal(open));
     EXPECT_NEAR(p.mesh.triangle_count(), ProxyOptions{}.min_triangles,
                 0.2 * ProxyOptions{}.min_triangles);
+}
+
+// The capsule with its top cap cut off (an open neckline), as CapsuleWithHoleGetsClosedVolumeProxy.
+Mesh open_capsule(const Mesh& capsule, double cut_z) {
+    Mesh open = capsule;
+    open.triangles.clear();
+    for (const auto& f : capsule.triangles) {
+        const Vec3 c = (capsule.positions[f[0]] + capsule.positions[f[1]] + capsule.positions[f[2]]) / 3;
+        if (c.z() < cut_z) open.triangles.push_back(f);
+    }
+    open.triangle_polygon.resize(open.triangles.size());
+    std::iota(open.triangle_polygon.begin(), open.triangle_polygon.end(), 0);
+    open.polygon_count = open.triangle_count();
+    return open;
+}
+
+TEST(Proxy, SmallHoleIsRepairedWithRingsKeepingTheInputTriangles) {
+    const Mesh capsule = test::capsule(0.3, 0.7, 32);
+    const Mesh open = open_capsule(capsule, 0.85);
+    Report report;
+    const Proxy p = make_proxy(open, {}, Progress(), report);
+    ASSERT_EQ(p.path, "repaired") << p.reason;
+    EXPECT_NE(p.reason.find("1 holes closed"), std::string::npos) << p.reason;
+    EXPECT_EQ(p.holes_closed, 1);
+    EXPECT_EQ(report.data()["proxy"]["holes_closed"], 1);
+    EXPECT_FALSE(report.has("proxy_volume"));
+    expect_closed_manifold_piece(p.mesh);
+    // Every input triangle is in the proxy as it was; the rest closes the hole.
+    ASSERT_EQ(p.proxy_from_input.size(), static_cast<size_t>(p.mesh.triangle_count()));
+    int copied = 0;
+    for (int t = 0; t < p.mesh.triangle_count(); ++t) {
+        const int from = p.proxy_from_input[t];
+        if (from < 0) continue;
+        ++copied;
+        for (int k = 0; k < 3; ++k)
+            EXPECT_EQ(p.mesh.positions[p.mesh.triangles[t][k]], open.positions[open.triangles[from][k]]);
+    }
+    EXPECT_EQ(copied, open.triangle_count());
+    // The patch is about the cut-off cap's area (a flat disc of the neck's radius, not a spike),
+    // in triangles no longer than a few of the mesh's edges (rings, not one fan of spokes).
+    const double patch = total_area(p.mesh) - total_area(open);
+    const double disc = 3.14159265358979 * 0.3 * 0.3;
+    EXPECT_NEAR(patch, disc, 0.35 * disc);
+    double mean_edge = 0.0, longest_patch_edge = 0.0;
+    for (const auto& f : open.triangles)
+        for (int k = 0; k < 3; ++k) mean_edge += (open.positions[f[k]] - open.positions[f[(k + 1) % 3]]).norm();
+    mean_edge /= 3.0 * open.triangle_count();
+    for (int t = 0; t < p.mesh.triangle_count(); ++t)
+        if (p.proxy_from_input[t] < 0)
+            for (int k = 0; k < 3; ++k)
+                longest_patch_edge = std::max(longest_patch_edge,
+                                              (p.mesh.positions[p.mesh.triangles[t][k]] -
+                                               p.mesh.positions[p.mesh.triangles[t][(k + 1) % 3]]).norm());
+    EXPECT_LT(longest_patch_edge, 3.0 * mean_edge);
+    // Labels: copied both ways on the input's triangles.
+    std::vector<int> labels(open.triangle_count());
+    for (int t = 0; t < open.triangle_count(); ++t) labels[t] = open.positions[open.triangles[t][0]].z() > 0 ? 1 : 0;
+    const auto on_proxy = proxy_labels_from_input(p, open, labels);
+    for (int t = 0; t < p.mesh.triangle_count(); ++t) {
+        if (p.proxy_from_input[t] >= 0) EXPECT_EQ(on_proxy[t], labels[p.proxy_from_input[t]]);
+        else EXPECT_EQ(on_proxy[t], 1) << "the patch closes the top";
+    }
+    EXPECT_EQ(input_labels_from_proxy(p, open, on_proxy), labels);
+}
+
+TEST(Proxy, LargeOpeningsAndRepairOffTakeTheVolume) {
+    const Mesh capsule = test::capsule(0.3, 0.7, 32);
+    // Half the capsule cut away: its fan would cover far more than repair_hole_share.
+    Report r1;
+    const Proxy half = make_proxy(open_capsule(capsule, 0.0), {}, Progress(), r1);
+    EXPECT_EQ(half.path, "volume");
+    EXPECT_NE(half.reason.find("proxy.repair_hole_share"), std::string::npos) << half.reason;
+    ProxyOptions strict;
+    strict.repair_hole_share = 0.0;
+    Report r2;
+    EXPECT_EQ(make_proxy(open_capsule(capsule, 0.85), strict, Progress(), r2).path, "volume");
+    ProxyOptions bad;
+    bad.repair_hole_share = 1.5;
+    Report r3;
+    EXPECT_THROW(make_proxy(capsule, bad, Progress(), r3), InputError);
+}
+
+TEST(Proxy, FinsAreDroppedAndTheirLabelComesFromTheBody) {
+    const Labelled clean = biped(3000);
+    const Labelled d = defective(clean, DefectKind::NonManifold);
+    Report report;
+    const Proxy p = make_proxy(d.mesh, {}, Progress(), report);
+    ASSERT_EQ(p.path, "repaired") << p.reason;
+    EXPECT_EQ(p.fins_removed, fixtures::DefectOptions{}.fins);
+    EXPECT_EQ(p.holes_closed, 0);
+    EXPECT_EQ(report.data()["proxy"]["fins_removed"], p.fins_removed);
+    // Without the fins it is the clean mesh, triangle for triangle.
+    EXPECT_EQ(p.mesh.triangle_count(), clean.mesh.triangle_count());
+    EXPECT_EQ(p.mesh.vertex_count(), clean.mesh.vertex_count());
+    expect_closed_manifold_piece(p.mesh);
+    const auto back = input_labels_from_proxy(p, d.mesh, proxy_labels_from_input(p, d.mesh, d.tri));
+    EXPECT_GE(agreement(d.mesh, back, d.tri), 0.99);
 }
 
 TEST(Proxy, TwoOverlappingPiecesBecomeOne) {
@@ -264,8 +363,8 @@ TEST(Proxy, EveryDefectKindGetsAClosedProxyAndRoundTrips) {
     const std::map<DefectKind, std::string> expected_path = {
         {DefectKind::Quads, "input"},  {DefectKind::Density, "input"},
         {DefectKind::Seams, "welded"}, {DefectKind::Pieces, "welded"},
-        {DefectKind::Hole, "volume"},  {DefectKind::NonManifold, "volume"},
-        {DefectKind::All, "volume"}};
+        {DefectKind::Hole, "repaired"},  {DefectKind::NonManifold, "repaired"},
+        {DefectKind::All, "repaired"}};
     for (DefectKind kind : fixtures::defect_kinds()) {
         SCOPED_TRACE(fixtures::defect_name(kind));
         const Labelled d = defective(clean, kind);

@@ -46,6 +46,9 @@ void check_options(const ProxyOptions& o) {
     if (!(o.min_body_share >= 0.0 && o.min_body_share <= 1.0))
         throw InputError("option 'proxy.min_body_share' must be in [0, 1], got " +
                          std::to_string(o.min_body_share));
+    if (!(o.repair_hole_share >= 0.0 && o.repair_hole_share <= 1.0))
+        throw InputError("option 'proxy.repair_hole_share' must be in [0, 1], got " +
+                         std::to_string(o.repair_hole_share));
     if (!(o.weld_tolerance >= 0.0 && o.weld_tolerance < 0.1))
         throw InputError("option 'proxy.weld_tolerance' must be in [0, 0.1), got " +
                          std::to_string(o.weld_tolerance));
@@ -181,10 +184,70 @@ std::string describe_defects(int pieces, const EdgeDefects& d, int welded) {
     return s.str();
 }
 
-// Fans closing the boundary loops of `tris` (directed boundary edges a->b get triangles b, a, c
-// with c the centroid of the loop). Non-manifold boundary vertices may split a loop into
-// chains; a chain is fanned the same way. Returns the number of loops closed.
-int close_holes(std::vector<Vec3>& positions, std::vector<std::array<int, 3>>& tris) {
+// Closes one closed boundary loop (vertices in the boundary's direction) by concentric rings
+// shrinking towards its centroid c, about `edge` apart, each with fewer vertices, the innermost
+// fanned to c: triangles of about the loop's edge length instead of one fan of long spokes.
+void fill_loop_with_rings(const std::vector<int>& loop, const Vec3& c, double edge,
+                          std::vector<Vec3>& positions, std::vector<std::array<int, 3>>& tris) {
+    const int n = static_cast<int>(loop.size());
+    std::vector<double> along(n + 1, 0.0);  // arc length to each loop vertex, along[n] = perimeter
+    double radius = 0.0;
+    for (int i = 0; i < n; ++i) {
+        along[i + 1] = along[i] + (positions[loop[(i + 1) % n]] - positions[loop[i]]).norm();
+        radius += (positions[loop[i]] - c).norm() / n;
+    }
+    const double perimeter = along[n];
+    const int rings = std::clamp(static_cast<int>(std::lround(radius / std::max(edge, 1e-300))), 1, 64);
+    auto loop_at = [&](double s) {  // the loop's point at arc-length fraction s in [0, 1)
+        const double target = s * perimeter;
+        const int i = std::clamp(static_cast<int>(std::upper_bound(along.begin(), along.end(), target) -
+                                                  along.begin()) - 1, 0, n - 1);
+        const double len = along[i + 1] - along[i];
+        const double t = len > 0.0 ? (target - along[i]) / len : 0.0;
+        return ((1.0 - t) * positions[loop[i]] + t * positions[loop[(i + 1) % n]]).eval();
+    };
+    std::vector<int> outer = loop;
+    std::vector<double> outer_s(n);
+    for (int i = 0; i < n; ++i) outer_s[i] = perimeter > 0.0 ? along[i] / perimeter : double(i) / n;
+    for (int k = 1; k < rings; ++k) {
+        const double w = static_cast<double>(k) / rings;
+        const int m = std::max(3, static_cast<int>(std::lround(n * (1.0 - w))));
+        std::vector<int> inner(m);
+        std::vector<double> inner_s(m);
+        for (int j = 0; j < m; ++j) {
+            inner_s[j] = outer_s[0] + static_cast<double>(j) / m;  // aligned with the outer start
+            inner[j] = static_cast<int>(positions.size());
+            positions.push_back((1.0 - w) * loop_at(std::fmod(inner_s[j], 1.0)) + w * c);
+        }
+        // Zip the two rings, advancing on the one whose next vertex comes first along the loop.
+        const int no = static_cast<int>(outer.size());
+        int i = 0, j = 0;
+        while (i < no || j < m) {
+            const double next_o = i + 1 < no ? outer_s[i + 1] : outer_s[0] + 1.0;
+            const double next_i = j + 1 < m ? inner_s[j + 1] : inner_s[0] + 1.0;
+            if (j == m || (i < no && next_o <= next_i)) {
+                tris.push_back({outer[(i + 1) % no], outer[i % no], inner[j % m]});
+                ++i;
+            } else {
+                tris.push_back({outer[i % no], inner[j % m], inner[(j + 1) % m]});
+                ++j;
+            }
+        }
+        outer = std::move(inner);
+        outer_s = std::move(inner_s);
+    }
+    const int ci = static_cast<int>(positions.size());
+    positions.push_back(c);
+    const int no = static_cast<int>(outer.size());
+    for (int i = 0; i < no; ++i) tris.push_back({outer[(i + 1) % no], outer[i], ci});
+}
+
+// Closes the boundary loops of `tris`: directed boundary edges a->b get triangles b, a, c with c
+// the centroid of the loop (one fan), or, with ring_edge > 0, concentric rings about ring_edge
+// apart between the loop and c (fill_loop_with_rings). Non-manifold boundary vertices may split
+// a loop into chains; a chain is fanned. Returns the number of loops closed.
+int close_holes(std::vector<Vec3>& positions, std::vector<std::array<int, 3>>& tris,
+                double ring_edge = 0.0) {
     std::vector<std::pair<uint64_t, int>> undirected;  // (edge key, direction sign) per corner
     undirected.reserve(3 * tris.size());
     for (const auto& t : tris)
@@ -221,12 +284,125 @@ int close_holes(std::vector<Vec3>& positions, std::vector<std::array<int, 3>>& t
         Vec3 c = Vec3::Zero();
         for (const auto& e : chain) c += positions[e.first];
         c /= static_cast<double>(chain.size());
+        if (ring_edge > 0.0 && chain.back().second == start && chain.size() >= 3) {
+            std::vector<int> loop;
+            for (const auto& e : chain) loop.push_back(e.first);
+            fill_loop_with_rings(loop, c, ring_edge, positions, tris);
+            ++loops;
+            continue;
+        }
         const int ci = static_cast<int>(positions.size());
         positions.push_back(c);
         for (const auto& e : chain) tris.push_back({e.second, e.first, ci});
         ++loops;
     }
     return loops;
+}
+
+// Triangles per undirected edge of `tris`, as (edge key, triangle) sorted by key.
+std::vector<std::pair<uint64_t, int>> edge_triangles(const std::vector<std::array<int, 3>>& tris) {
+    std::vector<std::pair<uint64_t, int>> edges;
+    edges.reserve(3 * tris.size());
+    for (int t = 0; t < static_cast<int>(tris.size()); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const int a = tris[t][k], b = tris[t][(k + 1) % 3];
+            edges.emplace_back(static_cast<uint64_t>(std::min(a, b)) << 32 | static_cast<uint32_t>(std::max(a, b)), t);
+        }
+    std::sort(edges.begin(), edges.end());
+    return edges;
+}
+
+// Local repair of a welded body that is nearly one closed manifold piece: fins (triangles on an
+// edge shared by three or more that have an open edge of their own) are dropped, round after
+// round, then every boundary loop is closed by a fan around its centroid, if all fans together
+// cover at most `max_hole_share` of the body's area. `ok` when the result is one closed manifold
+// piece; `from` gives, per result triangle, the body triangle it is (-1 for a fan triangle).
+struct Repaired {
+    bool ok = false;
+    Mesh mesh;
+    std::vector<int> from;
+    int fins_removed = 0;
+    int holes_closed = 0;
+    double hole_share = 0.0;
+    std::string why_not;
+};
+
+Repaired repair_body(const Mesh& body, double max_hole_share) {
+    Repaired r;
+    std::vector<std::array<int, 3>> tris = body.triangles;
+    std::vector<int> from(tris.size());
+    std::iota(from.begin(), from.end(), 0);
+    for (int round = 0; round < 8; ++round) {
+        const auto edges = edge_triangles(tris);
+        std::vector<int> open_edges(tris.size(), 0);  // edges of the triangle in no other triangle
+        std::vector<char> on_crowded(tris.size(), 0);  // on an edge of three or more triangles
+        for (size_t i = 0; i < edges.size();) {
+            size_t j = i;
+            while (j < edges.size() && edges[j].first == edges[i].first) ++j;
+            if (j - i == 1) ++open_edges[edges[i].second];
+            if (j - i >= 3)
+                for (size_t k = i; k < j; ++k) on_crowded[edges[k].second] = 1;
+            i = j;
+        }
+        size_t out = 0;
+        for (size_t t = 0; t < tris.size(); ++t) {
+            if (on_crowded[t] && open_edges[t] > 0) {
+                ++r.fins_removed;
+                continue;
+            }
+            tris[out] = tris[t];
+            from[out++] = from[t];
+        }
+        if (out == tris.size()) break;
+        tris.resize(out);
+        from.resize(out);
+    }
+    double area = 0.0;
+    for (const auto& f : tris)
+        area += 0.5 * (body.positions[f[1]] - body.positions[f[0]])
+                          .cross(body.positions[f[2]] - body.positions[f[0]])
+                          .norm();
+    std::vector<Vec3> positions = body.positions;
+    const size_t before = tris.size();
+    double edge = 0.0;  // the rings' spacing: the body's mean edge length
+    for (const auto& f : tris)
+        for (int k = 0; k < 3; ++k) edge += (body.positions[f[k]] - body.positions[f[(k + 1) % 3]]).norm();
+    edge /= std::max<size_t>(1, 3 * tris.size());
+    r.holes_closed = close_holes(positions, tris, edge);
+    double fan_area = 0.0;
+    for (size_t t = before; t < tris.size(); ++t) {
+        const auto& f = tris[t];
+        fan_area += 0.5 * (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]).norm();
+    }
+    from.resize(tris.size(), -1);
+    r.hole_share = area > 0.0 ? fan_area / area : 0.0;
+    if (r.hole_share > max_hole_share) {
+        std::ostringstream why;
+        why << "its holes' fans would cover " << r.hole_share << " of its area, more than proxy.repair_hole_share ("
+            << max_hole_share << ")";
+        r.why_not = why.str();
+        return r;
+    }
+    // Vertices only the dropped fins used go; the others keep their order.
+    std::vector<int> remap(positions.size(), -1);
+    for (const auto& f : tris)
+        for (int v : f) remap[v] = 0;
+    for (size_t v = 0; v < positions.size(); ++v)
+        if (remap[v] == 0) {
+            remap[v] = r.mesh.vertex_count();
+            r.mesh.positions.push_back(positions[v]);
+        }
+    for (auto f : tris) {
+        for (int& v : f) v = remap[v];
+        r.mesh.triangles.push_back(f);
+    }
+    int pieces = 0;
+    triangle_pieces(r.mesh.vertex_count(), r.mesh.triangles, pieces);
+    const EdgeDefects d = edge_defects(r.mesh);
+    r.ok = pieces == 1 && d.boundary_edges == 0 && d.nonmanifold_edges == 0 && d.nonmanifold_vertices == 0;
+    if (!r.ok) r.why_not = "repaired it is still not one closed manifold piece (" + describe_defects(pieces, d, 0) + ")";
+    r.from = std::move(from);
+    return r;
 }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -319,6 +495,10 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
                             {"small_pieces", proxy.small_piece_count()},
                             {"welded_vertices", proxy.welded_vertices}};
         if (proxy.used) j["triangles"] = proxy.mesh.triangle_count();
+        if (proxy.path == "repaired") {
+            j["fins_removed"] = proxy.fins_removed;
+            j["holes_closed"] = proxy.holes_closed;
+        }
         if (proxy.path == "volume") {
             j["voxel_size"] = proxy.voxel_size;
             j["memory_capped"] = proxy.memory_capped;
@@ -397,6 +577,38 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
         return finish();
     }
 
+    // Nearly clean (a few fins, holes small enough for a fan): the body repaired in place, its
+    // triangles copied, is closer to the input than any voxel surface.
+    std::string not_repaired;
+    if (options.mode == "auto" && !dense && options.repair) {
+        Repaired r = repair_body(body, options.repair_hole_share);
+        if (r.ok) {
+            proxy.used = true;
+            proxy.path = "repaired";
+            std::ostringstream why;
+            why << "the input has " << found << "; welded" << (small.empty() ? "" : " with " + small)
+                << ", " << r.fins_removed << " fin triangles dropped and " << r.holes_closed
+                << " holes closed by fans (" << 100.0 * r.hole_share
+                << " % of the area) it is one closed manifold piece";
+            proxy.reason = why.str();
+            proxy.fins_removed = r.fins_removed;
+            proxy.holes_closed = r.holes_closed;
+            std::vector<int> from_input(r.from.size(), -1);
+            for (size_t t = 0; t < r.from.size(); ++t)
+                if (r.from[t] >= 0) from_input[t] = proxy.proxy_from_input[r.from[t]];
+            proxy.proxy_from_input = std::move(from_input);
+            r.mesh.triangle_polygon.resize(r.mesh.triangles.size());
+            std::iota(r.mesh.triangle_polygon.begin(), r.mesh.triangle_polygon.end(), 0);
+            r.mesh.polygon_count = r.mesh.triangle_count();
+            r.mesh.stats.components = 1;
+            r.mesh.stats.closed = true;
+            r.mesh.stats.manifold = true;
+            proxy.mesh = std::move(r.mesh);
+            return finish();
+        }
+        not_repaired = r.why_not;
+    }
+
     // The volume: holes closed by fans first, so the flood fill that signs the distance cannot
     // leak through a neckline into the inside.
     proxy.proxy_from_input.clear();
@@ -417,7 +629,8 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
     else
         why << "the input has " << found << "; welded" << (small.empty() ? "" : " with " + small)
             << " it is still not one closed manifold piece ("
-            << describe_defects(body_pieces, welded_defects, 0) << ")";
+            << describe_defects(body_pieces, welded_defects, 0) << ")"
+            << (not_repaired.empty() ? "" : ", and not repairable: " + not_repaired);
     why << "; a volume proxy at voxel " << v.voxel_size
         << (v.memory_capped ? " (enlarged to fit proxy.memory_mb)" : "");
     proxy.reason = why.str();
@@ -479,9 +692,17 @@ std::vector<int> proxy_labels_from_input(const Proxy& proxy, const Mesh& input,
     if (!proxy.used) return input_triangle_labels;
     const int n = proxy.mesh.triangle_count();
     std::vector<int> out(n, kUnassigned);
+    std::vector<int> rest;  // proxy triangles that are no input triangle: nearest labelled one
     if (!proxy.proxy_from_input.empty()) {
-        for (int t = 0; t < n; ++t) out[t] = input_triangle_labels[proxy.proxy_from_input[t]];
-        return out;
+        for (int t = 0; t < n; ++t) {
+            const int from = proxy.proxy_from_input[t];
+            if (from >= 0) out[t] = input_triangle_labels[from];
+            else rest.push_back(t);
+        }
+        if (rest.empty()) return out;
+    } else {
+        rest.resize(n);
+        std::iota(rest.begin(), rest.end(), 0);
     }
     // Only the body's labels reach the proxy (a small piece is not part of it); if only small
     // pieces are labelled, they are all there is.
@@ -489,9 +710,9 @@ std::vector<int> proxy_labels_from_input(const Proxy& proxy, const Mesh& input,
     for (int t = 0; t < input.triangle_count(); ++t)
         if (proxy.piece_small[proxy.input_piece[t]]) body[t] = kUnassigned;
     if (std::none_of(body.begin(), body.end(), [](int v) { return v >= 0; })) body = input_triangle_labels;
-    std::vector<int> all(n);
-    std::iota(all.begin(), all.end(), 0);
-    return nearest_labels(input, body, centroids(proxy.mesh, all));
+    const std::vector<int> nearest = nearest_labels(input, body, centroids(proxy.mesh, rest));
+    for (size_t i = 0; i < rest.size(); ++i) out[rest[i]] = nearest[i];
+    return out;
 }
 
 void relabel_small_pieces(const Proxy& proxy, const Mesh& input,
@@ -531,8 +752,10 @@ std::vector<int> input_labels_from_proxy(const Proxy& proxy, const Mesh& input,
     std::vector<char> done(input.triangle_count(), 0);
     if (!proxy.proxy_from_input.empty()) {
         for (size_t p = 0; p < proxy.proxy_from_input.size(); ++p) {
-            out[proxy.proxy_from_input[p]] = proxy_triangle_labels[p];
-            done[proxy.proxy_from_input[p]] = 1;
+            const int t = proxy.proxy_from_input[p];
+            if (t < 0) continue;  // a fan of the repaired path
+            out[t] = proxy_triangle_labels[p];
+            done[t] = 1;
         }
     }
     std::vector<int> body;  // body triangles not copied: nearest proxy surface

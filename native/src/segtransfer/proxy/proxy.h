@@ -5,10 +5,14 @@
 //! boundaries, several pieces, non-manifold edges or vertices, seams of duplicated vertices)
 //! gets a stand-in that is, and labels move between the two by nearest surface point.
 //!
-//! Three paths, chosen per input and named in the report:
+//! Four paths, chosen per input and named in the report:
 //! - "input":  the input is one closed manifold piece; no proxy.
 //! - "welded": welding duplicated positions and leaving out the small pieces gives one closed
 //!             manifold piece; that welded mesh is the proxy (exact, triangle for triangle).
+//! - "repaired": otherwise, when the welded body is nearly clean: fin triangles (on an edge of
+//!             three or more triangles, with an open edge of their own) dropped and holes
+//!             closed by centroid fans covering at most `repair_hole_share` of the area give one
+//!             closed manifold piece; that is the proxy (input triangles copied, fans added).
 //! - "volume": otherwise OpenVDB turns the kept pieces (their holes closed by fans) into a
 //!             signed distance grid, every wall at least `min_thickness` thick, and back into a
 //!             mesh; the largest piece of that mesh is the proxy.
@@ -34,26 +38,29 @@ struct ProxyOptions {
     double small_piece_share = 0.02;  //!< a piece (connected after welding) with less than this share of the total area is left out of the proxy and takes the part of the nearest labelled body surface (eyes, teeth, buttons); the largest piece is always kept
     double weld_tolerance = 1e-7;  //!< vertices whose positions round to the same cell of this size x bounding-box diagonal are one vertex (the seams of exported meshes)
     double min_body_share = 0.5;   //!< small pieces are only set apart when the other pieces (the body) hold at least this share of the area; otherwise (an object of many small pieces) every piece is kept
+    bool repair = true;            //!< "auto": try the "repaired" path (fins dropped, holes fanned) before the volume; it keeps the input's own triangles, which the analysis needs (the voxel surface moves the skeleton)
+    double repair_hole_share = 0.1;  //!< the "repaired" path closes holes by fans only when all fans together cover at most this share of the body's area (a base or neckline); larger openings (a sheet, a shell cut in half) take the volume
     int dense_triangles = 200000;   //!< "auto": an input (or its welded body) with more triangles than this takes the volume proxy even when it is one closed manifold piece, since the skeleton analysis grows faster than linearly (a 1M-face target: 210 s on its own surface); the benchmark's meshes (56k at most, 140k after the density defect) stay on their own, since the 20k voxel proxy costs accuracy (Armadillo density targets 0.743 -> 0.474); 0: never
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(ProxyOptions, mode, voxel_ratio, min_triangles,
                                                 max_triangles, memory_mb, min_thickness,
                                                 small_piece_share, weld_tolerance, min_body_share,
-                                                dense_triangles)
+                                                repair, repair_hole_share, dense_triangles)
 
 //! A proxy and what is needed to move labels between it and the input it was made from.
 struct Proxy {
     bool used = false;          //!< false: work on the input itself (path "input"); `mesh` is empty
-    std::string path = "input";  //!< "input", "welded" or "volume" (see the file comment)
+    std::string path = "input";  //!< "input", "welded", "repaired" or "volume" (see the file comment)
     std::string reason;         //!< why this path, a sentence naming what was found
     Mesh mesh;                  //!< the proxy: one closed manifold piece (when used)
 
     std::vector<int> input_piece;  //!< per input triangle: its piece (connected after welding)
     std::vector<char> piece_small;  //!< per piece: 1 = left out of the proxy (small piece)
     std::vector<double> piece_area;  //!< per piece: surface area
-    std::vector<int> proxy_from_input;  //!< "welded" only: per proxy triangle, the input triangle it is
+    std::vector<int> proxy_from_input;  //!< "welded" and "repaired": per proxy triangle, the input triangle it is (-1: a fan closing a hole)
     int welded_vertices = 0;    //!< input vertices merged into another by welding
-    int holes_closed = 0;       //!< "volume": boundary loops closed by fans before the conversion
+    int holes_closed = 0;       //!< "repaired", "volume": boundary loops closed by fans (before the conversion)
+    int fins_removed = 0;       //!< "repaired": fin triangles dropped
     double voxel_size = 0.0;    //!< "volume": voxel edge used, in input units
     bool memory_capped = false;  //!< "volume": the voxel was enlarged to fit `memory_mb`
     int target_triangles = 0;   //!< "volume": the proxy triangle count aimed at (0: none, `max_triangles` = 0)
