@@ -363,6 +363,14 @@ def summary_lines(rows):
         f"{worst['model']}, {worst['faces']} faces), best {min(ratios):.3f}; <= 1/3 on {third} "
         f"of {len(rows)}"
     )
+    for lo, hi in ((0.0, 2.0), (2.0, 1e9)):
+        rs = [r["ratio"] for r in rows if lo <= r["load1"] < hi]
+        if rs:
+            out.append(
+                f"  measured at 1-min load {lo:g}{'+' if hi > 1e8 else f'-{hi:g}'}: {len(rs)} meshes, "
+                f"ratio median {statistics.median(rs):.3f}, worst {max(rs):.3f}, <= 1/3 on "
+                f"{sum(1 for x in rs if x <= 1 / 3)}"
+            )
     out.append(
         f"ratio by process wall (ours whole process incl. reading and writing / CGAL load + one "
         f"run): median {statistics.median(r['ratio_wall'] for r in rows):.3f}, worst "
@@ -396,7 +404,11 @@ def summary_lines(rows):
 
 
 def per_category_lines(rows):
-    out = ["| category | models | ratio median | ratio worst | CGAL pass | ours pass | CGAL missing | ours missing | CGAL torso | ours torso |", "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    out = [
+        "| category | models | ratio median | ratio worst | CGAL pass | ours pass | CGAL missing | "
+        "ours missing | CGAL torso | ours torso |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for c in dict.fromkeys(r["category"] for r in rows):
         rs = [r for r in rows if r["category"] == c]
 
@@ -416,7 +428,7 @@ def markdown_table(rows):
     head = (
         "| category | model | faces | CGAL s | CGAL CPU s | ours s (stages) | ours s (process) | "
         "ours CPU s (process) | ratio | nodes C/o | terminals C/o | junctions C/o | loops C/o | "
-        "missing C/o | torso C/o | inside C/o | deep C/o | notes CGAL | notes ours |"
+        "missing C/o | torso C/o | inside C/o | deep C/o | load | notes CGAL | notes ours |"
     )
     lines = [head, "|" + "---|" * (head.count("|") - 1)]
     for r in rows:
@@ -427,7 +439,7 @@ def markdown_table(rows):
             f"{r['ours_cpu_s']:.3f} | {r['ratio']:.3f} | {pair('nodes')} | {pair('terminals')} | "
             f"{pair('junctions')} | {pair('loops')} | {pair('missing')} | {pair('in_torso')} | "
             f"{r['cgal_inside']:.2f} / {r['ours_inside']:.2f} | {r['cgal_deep']:.2f} / "
-            f"{r['ours_deep']:.2f} | {r['cgal_notes']} | {r['ours_notes']} |"
+            f"{r['ours_deep']:.2f} | {r['load1']:.1f} | {r['cgal_notes']} | {r['ours_notes']} |"
         )
     return lines
 
@@ -445,7 +457,25 @@ def main():
     ap.add_argument("--out", default="", help="TSV file, one row per mesh")
     ap.add_argument("--markdown", default="", help="markdown file: summary and per-mesh table")
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds per program run")
+    ap.add_argument(
+        "--max-load", type=float, default=0.0,
+        help="before each mesh, wait (up to --max-wait s) until the 1-min load average is below this",
+    )  # fmt: skip
+    ap.add_argument("--max-wait", type=float, default=600.0, help="seconds to wait for --max-load")
+    ap.add_argument(
+        "--from-tsv", nargs="+", default=[],
+        help="measure nothing: summarise these TSV files (a later file's row replaces an earlier one's)",
+    )  # fmt: skip
     a = ap.parse_args()
+    if a.from_tsv:
+        rows = {}
+        for path in a.from_tsv:
+            for r in read_tsv(path):
+                rows[(r["category"], r["model"])] = r
+        rows = list(rows.values())
+        loads = [r["load1"] for r in rows] or [0.0]
+        extra = [f"1-min load average per mesh (recorded in the TSV): {min(loads):.2f}-{max(loads):.2f}"]
+        return write_outputs(rows, extra, [], a.markdown)
 
     psb, work = Path(a.psb), Path(a.work)
     for exe in (a.cgal, a.ours):
@@ -466,6 +496,12 @@ def main():
             ids = ids[: a.limit]
         for mid in ids:
             mesh = psb / "off" / f"{mid}.off"
+            if a.max_load > 0:
+                waited = 0.0
+                while os.getloadavg()[0] >= a.max_load and waited < a.max_wait:
+                    time.sleep(10)
+                    waited += 10
+            load_before = os.getloadavg()[0]
             try:
                 v, f = read_off(mesh)
                 names, face_label = read_labels(psb / "labels" / category / f"{mid}_labels.txt", len(f))
@@ -487,7 +523,7 @@ def main():
                 "ours_stage_s": ot["stage"],
                 "ours_wall_s": ot["wall"],
                 "ours_cpu_s": ot["cpu"],
-                "load1": os.getloadavg()[0],
+                "load1": max(load_before, os.getloadavg()[0]),
             }
             r["ratio"] = r["ours_stage_s"] / r["cgal_s"]
             r["ratio_wall"] = r["ours_wall_s"] / (r["cgal_s"] + cj["load_seconds"])
@@ -505,37 +541,54 @@ def main():
                 tsv.write("\t".join(fmt(r[c]) for c in COLUMNS) + "\n")
                 tsv.flush()
             print(
-                f"{category} {mid}: {len(f)} faces, CGAL {r['cgal_s']:.3f} s, ours {r['ours_stage_s']:.3f} s "
-                f"(process {r['ours_wall_s']:.3f}), ratio {r['ratio']:.3f}; missing {cq['missing']}/{oq['missing']}, "
-                f"torso {cq['in_torso']}/{oq['in_torso']}, terminals {cq['terminals']}/{oq['terminals']}, "
-                f"load {r['load1']:.2f}",
+                f"{category} {mid}: {len(f)} faces, CGAL {r['cgal_s']:.3f} s, ours "
+                f"{r['ours_stage_s']:.3f} s (process {r['ours_wall_s']:.3f}), ratio {r['ratio']:.3f}; "
+                f"missing {cq['missing']}/{oq['missing']}, torso {cq['in_torso']}/{oq['in_torso']}, "
+                f"terminals {cq['terminals']}/{oq['terminals']}, load {r['load1']:.2f}",
                 flush=True,
             )
     if tsv:
         tsv.close()
     load_end = os.getloadavg()
-    lines = summary_lines(rows)
-    lines.append(
+    extra = [
         "load average (1, 5, 15 min) at start " + ", ".join(f"{x:.2f}" for x in load_start)
         + ", at end " + ", ".join(f"{x:.2f}" for x in load_end)
-    )
+    ]  # fmt: skip
+    return write_outputs(rows, extra, failures, a.markdown)
+
+
+def read_tsv(path):
+    rows = []
+    with open(path) as f:
+        head = f.readline().rstrip("\n").split("\t")
+        for line in f:
+            r = dict(zip(head, line.rstrip("\n").split("\t")))
+            for k, val in r.items():
+                if k.endswith(("_notes", "category")):
+                    continue
+                r[k] = float(val) if "." in val else int(val)
+            rows.append(r)
+    return rows
+
+
+def write_outputs(rows, extra, failures, markdown):
+    lines = summary_lines(rows) + extra
     if failures:
         lines.append(f"failed: {len(failures)}: " + "; ".join(failures))
     print("\n".join(lines))
-    if a.markdown:
+    if markdown:
         md = ["## Summary", ""] + [f"- {s}" for s in lines] + ["", "## Per category", ""]
         md += per_category_lines(rows) + ["", "## Per mesh", ""]
         md += [
             "C/o = CGAL / ours. Seconds are medians of the runs; ratio = ours stage seconds / CGAL "
             "seconds. missing = extremity pieces without terminal, torso = terminals in torso/body, "
             f"inside = share of nodes inside the mesh, deep = inside and >= {DEEP:g} of the bbox "
-            "diagonal from the nearest vertex.",
+            "diagonal from the nearest vertex; load = 1-min load average around the mesh's runs.",
             "",
         ]
         md += markdown_table(rows)
-        Path(a.markdown).write_text("\n".join(md) + "\n")
+        Path(markdown).write_text("\n".join(md) + "\n")
     return 0 if not failures else 1
-
 
 if __name__ == "__main__":
     sys.exit(main())
