@@ -534,6 +534,11 @@ def main():
                 r["ours_" + k] = val
             if not ot["deterministic"]:
                 r["ours_notes"] += " (node/link counts differed between runs)"
+            if len(set(zip(cj.get("run_node_counts", []), cj.get("run_terminal_counts", [])))) > 1:
+                r["cgal_notes"] += " (runs: nodes {}, terminals {})".format(
+                    "/".join(str(int(x)) for x in cj["run_node_counts"]),
+                    "/".join(str(int(x)) for x in cj["run_terminal_counts"]),
+                )
             if cq["unowned"]:
                 r["cgal_notes"] += f" ({cq['unowned']} vertices without node)"
             rows.append(r)

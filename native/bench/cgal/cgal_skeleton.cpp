@@ -260,7 +260,11 @@ int main(int argc, char** argv) {
         const double load_seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - l0).count();
 
+        // The first run's skeleton is written: later runs in the same process draw other numbers
+        // from CGAL's default random generator and can give a (slightly) different skeleton,
+        // while a first run is the same in every process. Their node/terminal counts are listed.
         std::vector<double> wall, cpu;
+        std::vector<double> run_nodes, run_terminals;
         Skeleton skeleton;
         for (int r = 0; r < repeat; ++r) {
             Skeleton s;
@@ -269,7 +273,10 @@ int main(int argc, char** argv) {
             CGAL::extract_mean_curvature_flow_skeleton(mesh, s);
             wall.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             cpu.push_back(static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC);
-            if (r + 1 == repeat) skeleton = s;
+            const SkeletonStats run = skeleton_stats(s);
+            run_nodes.push_back(static_cast<double>(run.nodes));
+            run_terminals.push_back(static_cast<double>(run.terminals));
+            if (r == 0) skeleton = s;
         }
         const SkeletonStats st = skeleton_stats(skeleton);
         for (auto n : CGAL::make_range(boost::vertices(skeleton))) {
@@ -288,7 +295,8 @@ int main(int argc, char** argv) {
           << ",\"load_seconds\":" << number(load_seconds) << ",\"repeat\":" << repeat
           << ",\"seconds\":" << number_list(wall) << ",\"median_seconds\":" << number(median(wall))
           << ",\"cpu_seconds\":" << number_list(cpu) << ",\"median_cpu_seconds\":" << number(median(cpu))
-          << ",\"node_count\":" << st.nodes << ",\"edge_count\":" << st.edges
+          << ",\"run_node_counts\":" << number_list(run_nodes)
+          << ",\"run_terminal_counts\":" << number_list(run_terminals) << ",\"node_count\":" << st.nodes << ",\"edge_count\":" << st.edges
           << ",\"terminals\":" << st.terminals << ",\"junctions\":" << st.junctions
           << ",\"components\":" << st.components << ",\"loops\":" << st.loops << ",\"nodes\":[";
         bool first = true;
