@@ -169,6 +169,38 @@ TEST(IntakeTriangulate, QuadCubeKeepsTrianglePolygonMap) {
     EXPECT_EQ(mesh.stats.genus, 0);
 }
 
+// Two triangles of a closed mesh paired into a quad around a vertex of valence three (what a
+// quad-dominant export does): its shorter diagonal a-c is an edge of the mesh already, and
+// splitting along it would put that edge in four triangles. Intake splits along v-b instead.
+TEST(IntakeTriangulate, QuadWhoseShortDiagonalIsAnEdgeAlreadyKeepsTheMeshManifold) {
+    // A tetrahedron v a b c (a and c close, v and b far apart) whose faces v a b and v b c come
+    // as the quad (v, a, b, c); the other faces are v c a and a c b.
+    PolygonSoup soup;
+    soup.positions = {Vec3(0, 0, 2), Vec3(-0.3, 1, 0), Vec3(0, 0, -2), Vec3(0.3, 1, 0)};
+    soup.indices = {0, 1, 2, 3, /**/ 0, 3, 1, /**/ 1, 3, 2};
+    soup.sizes = {4, 3, 3};
+    Report report;
+    const Mesh mesh = intake(soup, report);
+    EXPECT_EQ(report.counter("quads_resplit"), 1);
+    EXPECT_TRUE(mesh.stats.closed);
+    EXPECT_TRUE(mesh.stats.manifold);
+    for (int t = 0; t < mesh.triangle_count(); ++t)
+        if (mesh.triangle_polygon[t] == 0) {
+            const auto& f = mesh.triangles[t];
+            EXPECT_TRUE(std::find(f.begin(), f.end(), 0) != f.end() && std::find(f.begin(), f.end(), 2) != f.end())
+                << "the quad is split along v-b, not along the existing edge a-c";
+        }
+    // The same quad alone keeps its shorter diagonal a-c.
+    PolygonSoup plain = soup;
+    plain.indices = {0, 1, 2, 3};
+    plain.sizes = {4};
+    Report plain_report;
+    const Mesh m = intake(plain, plain_report);
+    EXPECT_EQ(plain_report.counter("quads_resplit"), 0);
+    for (const auto& f : m.triangles)
+        EXPECT_TRUE(std::find(f.begin(), f.end(), 1) != f.end() && std::find(f.begin(), f.end(), 3) != f.end());
+}
+
 TEST(IntakeTriangulate, NonConvexDartQuadUsesTheInsideDiagonal) {
     PolygonSoup soup;
     soup.positions = {Vec3(0, 0, 0), Vec3(2, 1, 0), Vec3(0, 2, 0), Vec3(0.5, 1, 0)};

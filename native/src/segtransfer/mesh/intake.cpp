@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -292,6 +293,54 @@ void analyse_topology(Mesh& mesh, const IntakeOptions& options, Report& report) 
     stats.manifold = nm_edges.count() == 0 && nm_vertices.count() == 0;
 }
 
+// A quad split along a diagonal that is already an edge of the mesh elsewhere (the quad around
+// a vertex of valence three, whose two triangles were paired: the other diagonal joins two
+// vertices that another triangle joins too) makes that edge non-manifold. Such quads are split
+// along their other diagonal when that one is no edge yet. `quads` holds, per quad triangulated
+// into two triangles, the index of its first triangle and its four corners. Returns how many
+// were flipped.
+struct QuadSplit {
+    int first_triangle;
+    std::array<int, 4> c;
+};
+
+int resplit_quads_on_crowded_edges(std::vector<std::array<int, 3>>& tris, const std::vector<QuadSplit>& quads) {
+    if (quads.empty()) return 0;
+    auto key = [](int a, int b) {
+        return static_cast<uint64_t>(std::min(a, b)) << 32 | static_cast<uint32_t>(std::max(a, b));
+    };
+    std::vector<uint64_t> edges;
+    edges.reserve(3 * tris.size());
+    for (const auto& t : tris)
+        for (int k = 0; k < 3; ++k) edges.push_back(key(t[k], t[(k + 1) % 3]));
+    std::sort(edges.begin(), edges.end());
+    auto count = [&](uint64_t e) {
+        const auto range = std::equal_range(edges.begin(), edges.end(), e);
+        return static_cast<int>(range.second - range.first);
+    };
+    int flipped = 0;
+    std::vector<uint64_t> added;  // alternative diagonals used so far (not in `edges`)
+    for (const QuadSplit& q : quads) {
+        const auto& t0 = tris[q.first_triangle];
+        const bool along02 = t0[2] == q.c[2];  // split 02: (c0 c1 c2) (c0 c2 c3)
+        const uint64_t diagonal = along02 ? key(q.c[0], q.c[2]) : key(q.c[1], q.c[3]);
+        const uint64_t other = along02 ? key(q.c[1], q.c[3]) : key(q.c[0], q.c[2]);
+        if (count(diagonal) <= 2 || count(other) > 0 ||
+            std::find(added.begin(), added.end(), other) != added.end())
+            continue;
+        if (along02) {
+            tris[q.first_triangle] = {q.c[0], q.c[1], q.c[3]};
+            tris[q.first_triangle + 1] = {q.c[1], q.c[2], q.c[3]};
+        } else {
+            tris[q.first_triangle] = {q.c[0], q.c[1], q.c[2]};
+            tris[q.first_triangle + 1] = {q.c[0], q.c[2], q.c[3]};
+        }
+        added.push_back(other);
+        ++flipped;
+    }
+    return flipped;
+}
+
 }  // namespace
 
 Report with_intake_warnings(const Report& intake, const Report& report) {
@@ -331,6 +380,7 @@ Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Repo
     WarningSink unchecked(report, "polygon_crossing_unchecked",
                           "polygons not fully checked for crossing edges");
     std::vector<int> scratch;
+    std::vector<QuadSplit> quads;
     std::size_t at = 0;
     for (int f = 0; f < nf; ++f) {
         const int n = soup.sizes[f];
@@ -356,6 +406,7 @@ Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Repo
             continue;
         }
         if (n > 3) mesh.stats.is_triangle_input = false;
+        if (n == 4) quads.push_back({static_cast<int>(mesh.triangles.size()), {c[0], c[1], c[2], c[3]}});
         bool crossing_unchecked = false;
         if (!triangulate_polygon(soup.positions, c, n, mesh.triangles, &crossing_unchecked))
             fallback.add("face " + std::to_string(f) + " (" + std::to_string(n) +
@@ -375,6 +426,8 @@ Mesh intake_polygons(const PolygonSoup& soup, const IntakeOptions& options, Repo
     dropped.finish();
     fallback.finish();
     unchecked.finish();
+    const int resplit = resplit_quads_on_crowded_edges(mesh.triangles, quads);
+    report.set_counter("quads_resplit", resplit);
     if (mesh.triangles.empty())
         throw InputError("mesh has no faces left (all " + std::to_string(nf) +
                          " faces have zero area)");
