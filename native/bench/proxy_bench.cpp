@@ -69,8 +69,20 @@ void BM_ProxyCleanInput20k(benchmark::State& state) {
 void BM_ProxyWeldedSeams20k(benchmark::State& state) {
     run(state, input(fixtures::DefectKind::Seams, true), {});
 }
-void BM_ProxyVolumeAllDefects20k(benchmark::State& state) {
+// All defects at once: the repaired path since it exists (the volume before).
+void BM_ProxyAllDefects20k(benchmark::State& state) {
     run(state, input(fixtures::DefectKind::All, true), {});
+}
+void BM_ProxyRepairedHole20k(benchmark::State& state) {
+    run(state, input(fixtures::DefectKind::Hole, true), {});
+}
+void BM_ProxyRepairedFins20k(benchmark::State& state) {
+    run(state, input(fixtures::DefectKind::NonManifold, true), {});
+}
+void BM_ProxyVolumeAllDefects20k(benchmark::State& state) {
+    ProxyOptions o;
+    o.repair = false;
+    run(state, input(fixtures::DefectKind::All, true), o);
 }
 void BM_ProxyVolumeForced20k(benchmark::State& state) {
     ProxyOptions o;
@@ -94,6 +106,9 @@ void BM_ProxyVolumeForced3k(benchmark::State& state) {
 
 BENCHMARK(BM_ProxyCleanInput20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ProxyWeldedSeams20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ProxyAllDefects20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ProxyRepairedHole20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_ProxyRepairedFins20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ProxyVolumeAllDefects20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ProxyVolumeForced20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_ProxyVolumeForcedFine20k)->Unit(benchmark::kMillisecond)->MinTime(1.0);
