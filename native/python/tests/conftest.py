@@ -2,10 +2,24 @@
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import segtransfer
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+@pytest.fixture(scope="session")
+def cli():
+    """The CLI binary ($SEGTRANSFER_BIN, else build/release/bin/segtransfer); skips without it."""
+    path = os.environ.get("SEGTRANSFER_BIN") or str(ROOT / "build" / "release" / "bin" / "segtransfer")
+    if not Path(path).is_file():
+        pytest.skip(f"no CLI binary at {path} (set SEGTRANSFER_BIN)")
+    return path
 
 ANCHORS = np.array([[1.6, 0.0, 0.0], [-1.0, 0.8, 0.0], [-1.0, -0.8, 0.3], [0.0, 0.0, 1.2]])
 NAMES = ["nose", "left", "right", "top"]

@@ -11,7 +11,6 @@ source, the job's own warnings too).
 from __future__ import annotations
 
 import json
-import os
 import re
 import signal
 import subprocess
@@ -85,14 +84,6 @@ def check_warnings(entry, codes):
 def test_the_corpus_is_current_and_large_enough():
     assert make_corpus.main(["--check"]) == 0, "run tools/make_corpus.py"
     assert len(MANIFEST["entries"]) >= 40
-
-
-@pytest.fixture(scope="module")
-def cli():
-    path = os.environ.get("SEGTRANSFER_BIN") or str(ROOT / "build" / "release" / "bin" / "segtransfer")
-    if not Path(path).is_file():
-        pytest.skip(f"no CLI binary at {path} (set SEGTRANSFER_BIN)")
-    return path
 
 
 @pytest.mark.parametrize("entry", ENTRIES, ids=[e["name"] for e in ENTRIES])

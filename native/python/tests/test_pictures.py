@@ -3,7 +3,6 @@ over the translucent mesh, and no temporary file left behind."""
 
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import tempfile
@@ -18,14 +17,6 @@ ROOT = Path(__file__).resolve().parents[3]
 RENDER = ROOT / "tools" / "render_skeleton.py"
 
 matplotlib = pytest.importorskip("matplotlib")
-
-
-@pytest.fixture(scope="module")
-def cli():
-    path = os.environ.get("SEGTRANSFER_BIN") or str(ROOT / "build" / "release" / "bin" / "segtransfer")
-    if not Path(path).is_file():
-        pytest.skip(f"no CLI binary at {path} (set SEGTRANSFER_BIN)")
-    return path
 
 
 def write_off(path: Path, positions, indices, sizes):
