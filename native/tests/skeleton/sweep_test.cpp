@@ -115,8 +115,8 @@ TEST(Sweep, DISABLED_Psb) {
     const std::vector<std::string> categories{"Human", "FourLeg", "Ant",  "Teddy",   "Armadillo", "Bird",
                                               "Fish",  "Octopus", "Hand", "Plier", "Airplane"};
     std::printf("| category | model | faces | nodes | junctions | terminals | loops | seconds | "
-                "extremity pieces without terminal | terminals in torso/body |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+                "extremity pieces without terminal | terminals in torso/body | notes |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
     int total_missing = 0, total_torso = 0, models = 0;
     std::map<std::string, std::pair<int, int>> per_category;  // models ok, models
     for (const auto& category : categories) {
