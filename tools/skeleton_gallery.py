@@ -52,9 +52,8 @@ def read_off(path, max_faces=6000):
     return v, faces
 
 
-def render(doc, out_path):
-    v, faces = read_off(doc["mesh"])
-    sk = doc["skeleton"]
+def _nodes_and_degrees(sk):
+    """Node positions and degrees (each edge is in exactly one link, so nothing counts twice)."""
     nodes = np.array([n["position"] for n in sk["nodes"]]) if sk["nodes"] else np.zeros((0, 3))
     degree = np.zeros(len(nodes), dtype=int)
     for link in sk["links"]:
@@ -63,7 +62,13 @@ def render(doc, out_path):
             if a != b:
                 degree[a] += 1
                 degree[b] += 1
-    # Adjacency double counts nothing: each edge is in exactly one link.
+    return nodes, degree
+
+
+def render(doc, out_path):
+    v, faces = read_off(doc["mesh"])
+    sk = doc["skeleton"]
+    nodes, degree = _nodes_and_degrees(sk)
     centre = (v.max(0) + v.min(0)) / 2
     span = (v.max(0) - v.min(0)).max() / 2
     fig = plt.figure(figsize=(6, 3), dpi=80)
@@ -106,14 +111,7 @@ def _thinnest_view(v):
 def _panel(ax, doc):
     v, _ = read_off(doc["mesh"], 1)
     sk = doc["skeleton"]
-    nodes = np.array([n["position"] for n in sk["nodes"]]) if sk["nodes"] else np.zeros((0, 3))
-    degree = np.zeros(len(nodes), dtype=int)
-    for link in sk["links"]:
-        ids = link["nodes"]
-        for a, b in zip(ids[:-1], ids[1:]):
-            if a != b:
-                degree[a] += 1
-                degree[b] += 1
+    nodes, degree = _nodes_and_degrees(sk)
     # The surface as a cloud of its vertices (at this size the silhouette is what shows).
     cloud = v[np.linspace(0, len(v) - 1, min(len(v), 5000)).astype(int)]
     ax.scatter(*cloud.T, s=0.3, color=(0.55, 0.6, 0.7), alpha=0.25, depthshade=False, linewidths=0)
