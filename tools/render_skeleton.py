@@ -31,18 +31,14 @@ def _axes_equal(ax, points):
 
 
 def _view_along_thinnest_axis(ax, points):
-    """Elevation and azimuth looking along the principal axis of least spread."""
+    """Looks along the principal axis of least spread (skeleton_gallery's rule)."""
     import numpy as np
+    from skeleton_gallery import _thinnest_view
 
     p = np.asarray(points, dtype=float)
-    if len(p) < 3:
-        return
-    _, vectors = np.linalg.eigh(np.cov((p - p.mean(axis=0)).T))
-    d = vectors[:, 0]
-    if d[1] > 0:  # look from the side the scene's -y faces, as matplotlib's default does
-        d = -d
-    ax.view_init(elev=float(np.degrees(np.arcsin(np.clip(d[2], -1, 1)))),
-                 azim=float(np.degrees(np.arctan2(d[1], d[0]))))
+    if len(p) >= 3:
+        elev, azim = _thinnest_view(p)
+        ax.view_init(elev=elev, azim=azim)
 
 
 def _draw_mesh(ax, path):

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <numeric>
 #include <string>
+#include <unordered_set>
 
 namespace segtransfer {
 
@@ -319,15 +320,13 @@ int resplit_quads_on_crowded_edges(std::vector<std::array<int, 3>>& tris, const 
         return static_cast<int>(range.second - range.first);
     };
     int flipped = 0;
-    std::vector<uint64_t> added;  // alternative diagonals used so far (not in `edges`)
+    std::unordered_set<uint64_t> added;  // alternative diagonals used so far (not in `edges`)
     for (const QuadSplit& q : quads) {
         const auto& t0 = tris[q.first_triangle];
         const bool along02 = t0[2] == q.c[2];  // split 02: (c0 c1 c2) (c0 c2 c3)
         const uint64_t diagonal = along02 ? key(q.c[0], q.c[2]) : key(q.c[1], q.c[3]);
         const uint64_t other = along02 ? key(q.c[1], q.c[3]) : key(q.c[0], q.c[2]);
-        if (count(diagonal) <= 2 || count(other) > 0 ||
-            std::find(added.begin(), added.end(), other) != added.end())
-            continue;
+        if (count(diagonal) <= 2 || count(other) > 0 || added.count(other)) continue;
         if (along02) {
             tris[q.first_triangle] = {q.c[0], q.c[1], q.c[3]};
             tris[q.first_triangle + 1] = {q.c[1], q.c[2], q.c[3]};
@@ -335,7 +334,7 @@ int resplit_quads_on_crowded_edges(std::vector<std::array<int, 3>>& tris, const 
             tris[q.first_triangle] = {q.c[0], q.c[1], q.c[2]};
             tris[q.first_triangle + 1] = {q.c[0], q.c[2], q.c[3]};
         }
-        added.push_back(other);
+        added.insert(other);
         ++flipped;
     }
     return flipped;

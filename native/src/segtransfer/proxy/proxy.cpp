@@ -299,6 +299,18 @@ int close_holes(std::vector<Vec3>& positions, std::vector<std::array<int, 3>>& t
     return loops;
 }
 
+// A proxy made of the input's own triangles (welded, repaired): one polygon per triangle, and
+// the stats of one closed manifold piece (checked by the caller).
+Mesh as_closed_proxy(Mesh mesh) {
+    mesh.triangle_polygon.resize(mesh.triangles.size());
+    std::iota(mesh.triangle_polygon.begin(), mesh.triangle_polygon.end(), 0);
+    mesh.polygon_count = mesh.triangle_count();
+    mesh.stats.components = 1;
+    mesh.stats.closed = true;
+    mesh.stats.manifold = true;
+    return mesh;
+}
+
 // Triangles per undirected edge of `tris`, as (edge key, triangle) sorted by key.
 std::vector<std::pair<uint64_t, int>> edge_triangles(const std::vector<std::array<int, 3>>& tris) {
     std::vector<std::pair<uint64_t, int>> edges;
@@ -357,11 +369,11 @@ Repaired repair_body(const Mesh& body, double max_hole_share) {
         tris.resize(out);
         from.resize(out);
     }
+    auto area_of = [](const std::vector<Vec3>& p, const std::array<int, 3>& f) {
+        return 0.5 * (p[f[1]] - p[f[0]]).cross(p[f[2]] - p[f[0]]).norm();
+    };
     double area = 0.0;
-    for (const auto& f : tris)
-        area += 0.5 * (body.positions[f[1]] - body.positions[f[0]])
-                          .cross(body.positions[f[2]] - body.positions[f[0]])
-                          .norm();
+    for (const auto& f : tris) area += area_of(body.positions, f);
     std::vector<Vec3> positions = body.positions;
     const size_t before = tris.size();
     double edge = 0.0;  // the rings' spacing: the body's mean edge length
@@ -370,10 +382,7 @@ Repaired repair_body(const Mesh& body, double max_hole_share) {
     edge /= std::max<size_t>(1, 3 * tris.size());
     r.holes_closed = close_holes(positions, tris, edge);
     double fan_area = 0.0;
-    for (size_t t = before; t < tris.size(); ++t) {
-        const auto& f = tris[t];
-        fan_area += 0.5 * (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]).norm();
-    }
+    for (size_t t = before; t < tris.size(); ++t) fan_area += area_of(positions, tris[t]);
     from.resize(tris.size(), -1);
     r.hole_share = area > 0.0 ? fan_area / area : 0.0;
     if (r.hole_share > max_hole_share) {
@@ -567,13 +576,7 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
         proxy.path = "welded";
         proxy.reason = "the input has " + found + "; welded" + (small.empty() ? "" : " with " + small) +
                        " it is one closed manifold piece";
-        body.triangle_polygon.resize(body.triangles.size());
-        std::iota(body.triangle_polygon.begin(), body.triangle_polygon.end(), 0);
-        body.polygon_count = body.triangle_count();
-        body.stats.components = 1;
-        body.stats.closed = true;
-        body.stats.manifold = true;
-        proxy.mesh = std::move(body);
+        proxy.mesh = as_closed_proxy(std::move(body));
         return finish();
     }
 
@@ -597,13 +600,7 @@ Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress&
             for (size_t t = 0; t < r.from.size(); ++t)
                 if (r.from[t] >= 0) from_input[t] = proxy.proxy_from_input[r.from[t]];
             proxy.proxy_from_input = std::move(from_input);
-            r.mesh.triangle_polygon.resize(r.mesh.triangles.size());
-            std::iota(r.mesh.triangle_polygon.begin(), r.mesh.triangle_polygon.end(), 0);
-            r.mesh.polygon_count = r.mesh.triangle_count();
-            r.mesh.stats.components = 1;
-            r.mesh.stats.closed = true;
-            r.mesh.stats.manifold = true;
-            proxy.mesh = std::move(r.mesh);
+            proxy.mesh = as_closed_proxy(std::move(r.mesh));
             return finish();
         }
         not_repaired = r.why_not;
