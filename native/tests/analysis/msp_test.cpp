@@ -1,4 +1,5 @@
 #include "analysis/test_shapes.h"
+#include "fixtures/shapes.h"
 
 #include "segtransfer/analysis/msp.h"
 #include "segtransfer/analysis/surface_functions.h"
@@ -159,5 +160,39 @@ TEST(Msp, TracingEveryFewVerticesAgreesWithTracingAll) {
             within += std::abs(some.perimeter[v] - all.perimeter[v]) <= 0.05 * all.perimeter[v];
         }
         EXPECT_GE(within, (hops == 1 ? 0.97 : 0.95) * body) << "hops " << hops << ": " << within << " of " << body;
+    }
+}
+
+TEST(Msp, GuidedTracingBetweenSpacedVerticesFollowsTracingAll) {
+    // A posed biped (arms, legs, head, fingers of slices meeting at the joints) and the stepped
+    // rod: the vertices between the traced ones, traced over their neighbours' minimum planes,
+    // keep the full tracing's value far more often than their neighbours' mean does, in a
+    // fraction of its work.
+    fixtures::ShapeParams p;
+    p.target_faces = 10000;
+    p.pose = 0.5;
+    for (const Mesh& m : {fixtures::to_mesh(fixtures::make_shape(p)), test::stepped_rod(0.5, 1.0, 3.0, 0.8, 64)}) {
+        Report report;
+        const MeshTopology topo = build_topology(m);
+        const MspValues all = compute_msp(m, topo, 16, Progress(), report, 0);
+        const MspValues mean = compute_msp(m, topo, 16, Progress(), report, 1, false);
+        const MspValues guided = compute_msp(m, topo, 16, Progress(), report, 1, true);
+        EXPECT_EQ(guided.traced_vertices, mean.traced_vertices);
+        EXPECT_EQ(guided.traced_vertices + guided.guided_vertices, m.vertex_count());
+        EXPECT_LT(guided.steps, 0.5 * all.steps);
+        auto within = [&](const MspValues& some) {
+            int n = 0;
+            for (int v = 0; v < m.vertex_count(); ++v)
+                n += std::abs(some.perimeter[v] - all.perimeter[v]) <= 0.05 * all.perimeter[v];
+            return static_cast<double>(n) / m.vertex_count();
+        };
+        const double w_guided = within(guided), w_mean = within(mean);
+        // Measured: biped 0.959 guided against 0.811 by the mean, rod 1.0 against 0.948; the
+        // work 0.41 and 0.36 of tracing every vertex.
+        EXPECT_GE(w_guided, 0.93) << "mean fill " << w_mean;
+        EXPECT_GT(w_guided, w_mean + 0.04);
+        // The same result whatever the threads do.
+        const MspValues again = compute_msp(m, topo, 16, Progress(), report, 1, true);
+        EXPECT_EQ(again.perimeter, guided.perimeter);
     }
 }

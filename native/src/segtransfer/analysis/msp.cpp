@@ -304,7 +304,7 @@ int msp_skip_hops_for(int vertex_count, int requested) {
 }
 
 MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions,
-                      const Progress& progress, Report& report, int skip_hops) {
+                      const Progress& progress, Report& report, int skip_hops, bool guided) {
     const int nv = mesh.vertex_count();
     directions = std::clamp(directions, 1, 64);
     MspValues out;
@@ -314,7 +314,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
     out.plane_normal.assign(nv, Vec3::Zero());
     std::vector<char> open(nv, 0);
     std::atomic<bool> cancelled{false};
-    const std::vector<char> traced = spaced_vertices(topo, nv, skip_hops);
+    std::vector<char> traced = spaced_vertices(topo, nv, skip_hops);
     out.traced_vertices = static_cast<int>(std::count(traced.begin(), traced.end(), 1));
 
     // Precomputed rotation steps (planes repeat after 180 degrees).
@@ -323,42 +323,94 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
         cs[i] = std::cos(M_PI * i / directions);
         sn[i] = std::sin(M_PI * i / directions);
     }
+    // Two guide planes closer than half a rotation step count as one.
+    const double same_plane = std::cos(0.5 * M_PI / directions);
 
     const double longest_contour = longest_contour_bound(mesh);
     std::atomic<long> bound_hits{0};
     std::atomic<long> total_steps{0};
-    tbb::parallel_for(tbb::blocked_range<int>(0, nv, 256), [&](const tbb::blocked_range<int>& r) {
-        if (cancelled.load(std::memory_order_relaxed)) return;
-        if (progress.cancelled()) {
-            cancelled = true;
-            return;
-        }
-        Tracer tracer(mesh, topo, longest_contour);
-        std::vector<Walk> walks;
-        std::vector<Plane> planes(directions);
-        long steps = 0;
-        for (int v = r.begin(); v < r.end(); ++v) {
-            if (!traced[v]) continue;
-            Vec3 u, w;
-            if (!tangent_frame(mesh, topo, v, u, w)) continue;
-            const Vec3& n = topo.vertex_normals[v];
-            for (int i = 0; i < directions; ++i) {
-                planes[i].d = cs[i] * u + sn[i] * w;
-                planes[i].lateral = n.cross(planes[i].d);
+    // Traces the vertices of `list` in parallel: every vertex over its guide planes when
+    // `guides` is given (the minimum planes of its ring neighbours marked there; never those of
+    // the list itself, so the result does not depend on the threads), over all `directions`
+    // planes otherwise or when no guide plane closes.
+    auto trace = [&](const std::vector<int>& list, const std::vector<char>* guides) {
+        using Range = tbb::blocked_range<size_t>;
+        tbb::parallel_for(Range(0, list.size(), 128), [&](const Range& r) {
+            if (cancelled.load(std::memory_order_relaxed)) return;
+            if (progress.cancelled()) {
+                cancelled = true;
+                return;
             }
-            const auto best = tracer.shortest(v, planes, kInf, walks);
-            if (best.open) open[v] = 1;
-            if (best.bound_hit) ++bound_hits;
-            steps += best.steps;
-            if (best.direction >= 0) {
-                out.perimeter[v] = best.perimeter;
-                out.depth[v] = best.depth;
-                out.inscribed[v] = best.inscribed;
-                out.plane_normal[v] = planes[best.direction].d;
+            Tracer tracer(mesh, topo, longest_contour);
+            std::vector<Walk> walks;
+            std::vector<Plane> planes;
+            long steps = 0;
+            for (size_t i = r.begin(); i < r.end(); ++i) {
+                const int v = list[i];
+                const Vec3& n = topo.vertex_normals[v];
+                planes.clear();
+                if (guides) {
+                    for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k) {
+                        const int nb = topo.vertex_neighbors[k];
+                        if (!(*guides)[nb]) continue;
+                        Vec3 d = out.plane_normal[nb];
+                        d -= d.dot(n) * n;
+                        const double len = d.norm();
+                        if (!(len > 1e-6)) continue;
+                        d /= len;
+                        if (std::none_of(planes.begin(), planes.end(),
+                                         [&](const Plane& q) { return std::abs(q.d.dot(d)) > same_plane; }))
+                            planes.push_back({d, n.cross(d)});
+                    }
+                }
+                auto best = tracer.shortest(v, planes, kInf, walks);
+                if (best.direction < 0) {
+                    Vec3 u, w;
+                    if (!tangent_frame(mesh, topo, v, u, w)) continue;
+                    planes.resize(directions);
+                    for (int j = 0; j < directions; ++j) {
+                        planes[j].d = cs[j] * u + sn[j] * w;
+                        planes[j].lateral = n.cross(planes[j].d);
+                    }
+                    steps += best.steps;
+                    best = tracer.shortest(v, planes, kInf, walks);
+                }
+                if (best.open) open[v] = 1;
+                if (best.bound_hit) ++bound_hits;
+                steps += best.steps;
+                if (best.direction >= 0) {
+                    out.perimeter[v] = best.perimeter;
+                    out.depth[v] = best.depth;
+                    out.inscribed[v] = best.inscribed;
+                    out.plane_normal[v] = planes[best.direction].d;
+                }
             }
+            total_steps += steps;
+        });
+    };
+    std::vector<int> list;
+    for (int v = 0; v < nv; ++v)
+        if (traced[v]) list.push_back(v);
+    trace(list, nullptr);
+    // Guided: the vertices between, layer by layer outwards from the traced ones.
+    if (guided && skip_hops > 0) {
+        std::vector<char> done = traced;
+        while (!cancelled) {
+            list.clear();
+            for (int v = 0; v < nv; ++v) {
+                if (done[v]) continue;
+                for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k)
+                    if (done[topo.vertex_neighbors[k]] && std::isfinite(out.perimeter[topo.vertex_neighbors[k]])) {
+                        list.push_back(v);
+                        break;
+                    }
+            }
+            if (list.empty()) break;
+            trace(list, &done);
+            for (int v : list) done[v] = traced[v] = 1;
+            out.guided_vertices += static_cast<int>(list.size());
         }
-        total_steps += steps;
-    });
+    }
     out.steps = total_steps.load();
     progress.check();
     if (bound_hits > 0)

@@ -44,7 +44,8 @@ struct MspValues {
     int open_vertices = 0;            //!< vertices where some slice ran into a hole
     int unresolved_vertices = 0;      //!< vertices without any closed slice (value filled in)
     long steps = 0;                   //!< triangles crossed by all traces (the cost)
-    int traced_vertices = 0;          //!< vertices whose slices were traced (the others averaged)
+    int traced_vertices = 0;          //!< vertices whose slices were traced over all directions
+    int guided_vertices = 0;          //!< vertices traced over their neighbours' minimum planes only
 };
 
 //! MSP of every vertex with `directions` planes rotated about the normal in steps of
@@ -53,10 +54,14 @@ struct MspValues {
 //! an open mesh does not count; a vertex all of whose slices do is "unresolved" and takes the
 //! mean of resolved neighbours (growing inwards from them, report code `msp_unresolved`).
 //! With skip_hops = k > 0 only a maximal set of vertices more than k edges apart is traced
-//! (about 1/4 of them for k = 1, 1/10 for k = 2) and the others take the mean of their traced
-//! neighbours, breadth first. Runs in parallel; CancelledError when cancelled.
+//! (about 1/4 of them for k = 1, 1/10 for k = 2). The others, layer by layer outwards from the
+//! traced ones, are then either traced too over only the minimum planes of their ring
+//! neighbours that have one (`guided`; all directions where none of those closes), or take the
+//! mean of their traced neighbours (breadth first). Runs in parallel; CancelledError when
+//! cancelled.
 MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions,
-                      const Progress& progress, Report& report, int skip_hops = 0);
+                      const Progress& progress, Report& report, int skip_hops = 0,
+                      bool guided = false);
 
 //! The skip_hops analyse_surface uses: `requested` when >= 0, else 0 below 8000 vertices, 1
 //! below 60000, 2 above.

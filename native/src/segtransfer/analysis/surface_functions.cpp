@@ -37,8 +37,10 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
     const int hops = msp_skip_hops_for(mesh.vertex_count(), options.msp_skip_hops);
     {
         StageTimer timer(report, "analysis.msp");
-        MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report, hops);
+        MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report, hops,
+                                     options.msp_guided);
         report.set_counter("analysis.msp_traced_vertices", msp.traced_vertices);
+        report.set_counter("analysis.msp_guided_vertices", msp.guided_vertices);
         out.msp = std::move(msp.perimeter);
         out.msp_depth = std::move(msp.depth);
         out.msp_inscribed = std::move(msp.inscribed);
