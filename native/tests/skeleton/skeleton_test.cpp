@@ -5,6 +5,8 @@
 #include "fixtures/shapes.h"
 #include "segtransfer/analysis/surface_functions.h"
 #include "segtransfer/core/errors.h"
+#include "segtransfer/mesh/intake.h"
+#include "segtransfer/mesh/io.h"
 #include "segtransfer/skeleton/skeleton.h"
 
 #include <gtest/gtest.h>
@@ -12,6 +14,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 
 using namespace segtransfer;
 
@@ -147,4 +151,69 @@ TEST(Skeleton, RenumberingTheMeshGivesTheSameSkeleton) {
     }
     for (size_t l = 0; l < a.s.links.size(); ++l) EXPECT_EQ(a.s.links[l].nodes, b.s.links[l].nodes);
     EXPECT_TRUE(test::every_vertex_owned_once(b.s, r.mesh.vertex_count()));
+}
+
+namespace {
+
+// The same surface with every triangle split in four at its edge midpoints; the midpoints are
+// numbered after the vertices in the order of their sorted edges (as tools/resolution_check.py
+// numbers them).
+Mesh midpoint_subdivided(const Mesh& m) {
+    Mesh out;
+    out.positions = m.positions;
+    std::map<std::pair<int, int>, int> mid;
+    for (const auto& t : m.triangles)
+        for (int k = 0; k < 3; ++k) mid.emplace(std::minmax(t[k], t[(k + 1) % 3]), 0);
+    for (auto& [edge, index] : mid) {
+        index = static_cast<int>(out.positions.size());
+        out.positions.push_back(0.5 * (m.positions[edge.first] + m.positions[edge.second]));
+    }
+    auto at = [&](int a, int b) { return mid.at(std::minmax(a, b)); };
+    for (const auto& t : m.triangles) {
+        const int ab = at(t[0], t[1]), bc = at(t[1], t[2]), ca = at(t[2], t[0]);
+        out.triangles.push_back({t[0], ab, ca});
+        out.triangles.push_back({ab, t[1], bc});
+        out.triangles.push_back({ca, bc, t[2]});
+        out.triangles.push_back({ab, bc, ca});
+    }
+    out.polygon_count = static_cast<int>(out.triangles.size());
+    for (int i = 0; i < out.polygon_count; ++i) out.triangle_polygon.push_back(i);
+    return out;
+}
+
+}  // namespace
+
+TEST(Skeleton, FinerTriangulationOfTheSameSurfaceKeepsTheTopology) {
+    fixtures::ShapeParams p;
+    p.target_faces = 4000;
+    p.pose = 0.4;
+    const std::vector<Mesh> shapes{test::cylinder(0.5, 2.0, 32), test::box(1.0, 0.6, 3.0, 12),
+                                   fixtures::to_mesh(fixtures::make_shape(p))};
+    for (size_t i = 0; i < shapes.size(); ++i) {
+        const test::SkeletonSummary a = test::summarise(run(shapes[i]).s);
+        const test::SkeletonSummary b = test::summarise(run(midpoint_subdivided(shapes[i])).s);
+        EXPECT_EQ(a.terminals, b.terminals) << "shape " << i;
+        EXPECT_EQ(a.junctions, b.junctions) << "shape " << i;
+        EXPECT_EQ(a.loops, b.loops) << "shape " << i;
+    }
+}
+
+TEST(Skeleton, PsbBluntEndIsNotForkedAtAFinerTriangulation) {
+    // At a blunt end the node before the tip may own the extremity vertex. The extremity step
+    // added a terminal there and forked the branch's end in two: PSB Plier 208 had 1 junction
+    // and 4 terminals, split 1 -> 4 2 and 5 (a fork of two branches 0.05 long at one handle's
+    // end). The step now leaves an extremity alone when the branch's own terminal is within
+    // extremity_reach x its radius of the new tip. This is one case: over 60 PSB targets the
+    // junction and terminal counts still change on 33 when split (docs/stages/skeleton.md).
+    const std::string psb = std::string(SEGTRANSFER_SOURCE_DIR) + "/build/psb";
+    if (!std::filesystem::exists(psb + "/off/208.off"))
+        GTEST_SKIP() << "benchmark not unpacked in " << psb << " (see ../shared/psb/README.md)";
+    Report report;
+    const Mesh m = intake_polygons(read_mesh_file(psb + "/off/208.off"), IntakeOptions{}, report);
+    const test::SkeletonSummary a = test::summarise(run(m).s);
+    const test::SkeletonSummary b = test::summarise(run(midpoint_subdivided(m)).s);
+    EXPECT_EQ(a.junctions, 1);
+    EXPECT_EQ(a.terminals, 4);
+    EXPECT_EQ(b.junctions, a.junctions);
+    EXPECT_EQ(b.terminals, a.terminals);
 }

@@ -325,8 +325,25 @@ std::vector<int> agd_extremities(const Mesh& mesh, const SurfaceFunctions& f, do
     return out;
 }
 
+// True when a chain from node n (through nodes of degree 2) ends at a terminal within `reach` x
+// its radius of `tip`: a terminal added there would only fork that branch's end in two (a blunt
+// end whose extremity vertex the node before the tip owns).
+bool terminal_near(const Work& w, int n, const Vec3& tip, double reach) {
+    for (int next : w.g.adjacent[n]) {
+        int prev = n, cur = next;
+        while (w.degree(cur) == 2 && cur != n) {
+            const auto& adj = w.g.adjacent[cur];
+            const int after = adj[0] == prev ? adj[1] : adj[0];
+            prev = cur, cur = after;
+        }
+        if (w.degree(cur) == 1 && (tip - w.g.position[cur]).norm() < reach * w.radius(cur)) return true;
+    }
+    return false;
+}
+
 // Gives every prominent extremity a terminal: where the node owning the extremity vertex is not
-// a terminal and the vertex lies farther than `reach` x the node's radius from it, a terminal
+// a terminal, the vertex lies farther than `reach` x the node's radius from it, and no branch
+// through the node already ends within `reach` x its radius of the new tip (terminal_near), a terminal
 // node is added inside the surface at the extremity (one local radius deep) and takes the
 // node's vertices that are nearer to it. Returns the number of terminals added.
 int complete_extremities(Work& w, const Mesh& mesh, const SurfaceFunctions& f, double reach) {
@@ -348,6 +365,7 @@ int complete_extremities(Work& w, const Mesh& mesh, const SurfaceFunctions& f, d
         if (!(len > reach * rn) || !(len > 0.0)) continue;
         const double depth = std::min(f.local_radius(e), 0.5 * len);
         const Vec3 tip = pe - depth * d / len;
+        if (terminal_near(w, n, tip, reach)) continue;
         w.g.position.push_back(tip);
         w.g.owned.emplace_back();
         w.g.adjacent.emplace_back();
