@@ -400,7 +400,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
             for (int v = 0; v < nv; ++v) {
                 if (done[v]) continue;
                 for (int k = topo.vertex_neighbor_start[v]; k < topo.vertex_neighbor_start[v + 1]; ++k)
-                    if (done[topo.vertex_neighbors[k]] && std::isfinite(out.perimeter[topo.vertex_neighbors[k]])) {
+                    if (const int nb = topo.vertex_neighbors[k]; done[nb] && std::isfinite(out.perimeter[nb])) {
                         list.push_back(v);
                         break;
                     }

@@ -336,16 +336,17 @@ bool terminal_near(const Work& w, int n, const Vec3& tip, double reach) {
             const int after = adj[0] == prev ? adj[1] : adj[0];
             prev = cur, cur = after;
         }
-        if (w.degree(cur) == 1 && (tip - w.g.position[cur]).norm() < reach * w.radius(cur)) return true;
+        if (w.degree(cur) == 1 && (tip - w.g.position[cur]).norm() < reach * w.radius(cur))
+            return true;
     }
     return false;
 }
 
 // Gives every prominent extremity a terminal: where the node owning the extremity vertex is not
 // a terminal, the vertex lies farther than `reach` x the node's radius from it, and no branch
-// through the node already ends within `reach` x its radius of the new tip (terminal_near), a terminal
-// node is added inside the surface at the extremity (one local radius deep) and takes the
-// node's vertices that are nearer to it. Returns the number of terminals added.
+// through the node already ends within `reach` x its radius of the new tip (terminal_near), a
+// terminal node is added inside the surface at the extremity (one local radius deep) and takes
+// the node's vertices that are nearer to it. Returns the number of terminals added.
 int complete_extremities(Work& w, const Mesh& mesh, const SurfaceFunctions& f, double reach) {
     double area = 0.0;
     for (double a : f.vertex_areas) area += a;
