@@ -105,6 +105,11 @@ TEST(ProxyPipeline, SkeletonMethodRunsOnTheProxyOfAnOpenTarget) {
     const Case target = make_case(3, 0.2);
     TransferOptions o;
     o.method = "skeleton";
+    // What is held here is how far the chain itself moves when the surface changes; the second
+    // opinion (both vertex numberings, the nearer part areas kept) picks between two
+    // realizations and lifts the clean figure most (measured with it: clean 0.943, clean through
+    // the volume 0.918, the hole through the volume 0.923, repaired 0.884).
+    o.skeleton_transfer.second_opinion = false;
     // The default voxel aims at proxy.min_triangles here (a 3k-face input): a fast test.
     const Case open = defective(target, DefectKind::Hole);
     nlohmann::json data, volume_data;

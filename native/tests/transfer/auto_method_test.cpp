@@ -30,6 +30,26 @@ AutoCandidate candidate(double share_distance, double chamfer = -1, double match
     return c;
 }
 
+// A 4000-face figure and the same figure posed (pose 1, seed 3), as shapes and meshes.
+struct PosedPair {
+    fixtures::Shape source_shape, posed_shape;
+    Mesh source, posed;
+};
+
+PosedPair posed_pair() {
+    PosedPair pair;
+    fixtures::ShapeParams p;
+    p.target_faces = 4000;
+    pair.source_shape = fixtures::make_shape(p);
+    p.pose = 1.0;
+    p.seed = 3;
+    pair.posed_shape = fixtures::make_shape(p);
+    Report intake_report;
+    pair.source = intake_polygons(pair.source_shape.soup, {}, intake_report);
+    pair.posed = intake_polygons(pair.posed_shape.soup, {}, intake_report);
+    return pair;
+}
+
 }  // namespace
 
 TEST(AutoMethod, AreaSharesAreAreaWeightedAndSparseLabelsAreFine) {
@@ -84,15 +104,10 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
 
 // End to end: both methods run, the choice is reported, the labels are the chosen method's.
 TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
-    fixtures::ShapeParams p;
-    p.target_faces = 4000;
-    const fixtures::Shape source_shape = fixtures::make_shape(p);
-    p.pose = 1.0;
-    p.seed = 3;
-    const fixtures::Shape posed_shape = fixtures::make_shape(p);
-    Report intake_report;
-    const Mesh source = intake_polygons(source_shape.soup, {}, intake_report);
-    const Mesh posed = intake_polygons(posed_shape.soup, {}, intake_report);
+    const PosedPair pair = posed_pair();
+    const fixtures::Shape& source_shape = pair.source_shape;
+    const Mesh& source = pair.source;
+    const Mesh& posed = pair.posed;
     TransferOptions options;
     options.method = "auto";
     Report report;
@@ -132,4 +147,43 @@ TEST(AutoMethod, APartWithAnImplausibleAreaFallsBackToTheRigidResult) {
     EXPECT_DOUBLE_EQ(parts.at("1").at("area_ratio").get<double>(), 0.0);
     EXPECT_EQ(parts.at("0").at("method"), "skeleton");
     EXPECT_EQ(parts.at("2").at("method"), "skeleton");
+}
+
+TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources) {
+    // The skeleton chain on both vertex numberings: the result is exactly one of the two
+    // single realizations (canonical_order as set, and flipped), the one whose part area shares
+    // are nearer the source's, and the report says which and both distances.
+    const PosedPair pair = posed_pair();
+    const fixtures::Shape& source_shape = pair.source_shape;
+    const Mesh& source = pair.source;
+    const Mesh& posed = pair.posed;
+    auto run = [&](bool second_opinion, bool flipped) {
+        TransferOptions o;
+        o.method = "skeleton";
+        o.skeleton_transfer.second_opinion = second_opinion;
+        o.analysis.canonical_order = flipped != o.analysis.canonical_order;
+        Report report;
+        auto results = transfer_labels(source, source_shape.labels, {&posed}, o, Progress(), report);
+        EXPECT_TRUE(results[0].ok) << results[0].error;
+        return results[0];
+    };
+    const TargetResult first = run(false, false), second = run(false, true), both = run(true, false);
+    ASSERT_TRUE(first.ok && second.ok && both.ok);
+    EXPECT_FALSE(first.report.data().contains("skeleton_second_opinion"));
+    const auto& d = both.report.data().at("skeleton_second_opinion");
+    const std::vector<double> distance = d.at("share_distance");
+    ASSERT_EQ(distance.size(), 2u);
+    auto distance_of = [&](const std::vector<int>& labels) {
+        const auto tri = triangle_labels_from_polygons(posed, labels);
+        return share_distance(part_area_shares(posed, tri),
+                              part_area_shares(source, triangle_labels_from_polygons(
+                                                           source, source_shape.labels.ids)));
+    };
+    EXPECT_NEAR(distance[0], distance_of(first.labels), 1e-9);
+    EXPECT_NEAR(distance[1], distance_of(second.labels), 1e-9);
+    const bool chose_second = distance[1] < distance[0];
+    EXPECT_EQ(d.at("chosen"), chose_second ? "second" : "first");
+    EXPECT_EQ(both.labels, chose_second ? second.labels : first.labels);
+    // The stages' times count both realizations.
+    EXPECT_GT(both.report.seconds("transfer"), first.report.seconds("transfer") * 0.5);
 }

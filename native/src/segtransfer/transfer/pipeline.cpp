@@ -5,6 +5,7 @@
 #include "segtransfer/transfer/proxy_path.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <mutex>
 #include <new>
+#include <exception>
 #include <set>
 #include <thread>
 
@@ -127,23 +129,6 @@ nlohmann::json load_preset(const std::string& name_or_path) {
                      (known.empty() ? std::string("none found") : known) + ")");
 }
 
-struct PreparedSource::Impl {
-    const Mesh& source;
-    Labels labels;  // per polygon
-    TransferOptions options;
-    std::unique_ptr<NearestSource> nearest_source;
-    ProxiedMesh proxied;                  // `skeleton` and `auto` only: what is analysed
-    AnalysedMesh analysed;                // `skeleton` and `auto` only (of proxied.working())
-    std::vector<int> triangle_labels;
-    std::vector<int> working_labels;      // per triangle of proxied.working()
-    std::vector<int> node_labels;         // source skeleton node -> majority part (of proxied.working())
-    AreaShares shares;                    // part -> share of the source's area
-
-    std::vector<int> nearest(const Mesh& target, const Progress& progress, Report& report) const;
-    std::vector<int> skeleton(const Mesh& target, const Progress& progress, Report& report) const;
-    std::vector<int> automatic(const Mesh& target, const Progress& progress, TargetResult& result) const;
-};
-
 namespace {
 
 // Progress of a sub-task mapped onto [from, to] of the caller's.
@@ -164,7 +149,70 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
     return body_without_small_pieces(find_pieces(mesh, options), mesh, storage, kept) ? storage : mesh;
 }
 
+// A target's body (alignment_body) and the part area shares of its labels on it: the
+// plausibility of the part areas is judged on the body, the small pieces only repeat the part
+// of the body around them.
+class TargetBody {
+public:
+    TargetBody(const Mesh& mesh, const ProxyOptions& options)
+        : mesh_(mesh), body_(&alignment_body(mesh, options, storage_, kept_)) {}
+    TargetBody(const TargetBody&) = delete;
+    TargetBody& operator=(const TargetBody&) = delete;
+
+    const Mesh& mesh() const { return *body_; }
+    AreaShares shares(const std::vector<int>& triangle_labels) const {
+        if (kept_.empty()) return part_area_shares(mesh_, triangle_labels);
+        std::vector<int> sub(kept_.size());
+        for (size_t i = 0; i < kept_.size(); ++i) sub[i] = triangle_labels[kept_[i]];
+        return part_area_shares(storage_, sub);
+    }
+
+private:
+    const Mesh& mesh_;
+    Mesh storage_;
+    std::vector<int> kept_;
+    const Mesh* body_;
+};
+
+// Rethrows a realization's cancellation; any other error is left to the caller.
+void rethrow_if_cancelled(const std::exception_ptr& error) {
+    try {
+        std::rethrow_exception(error);
+    } catch (const CancelledError&) {
+        throw;
+    } catch (...) {
+    }
+}
+
 }  // namespace
+
+struct PreparedSource::Impl {
+    const Mesh& source;
+    Labels labels;  // per polygon
+    TransferOptions options;
+    std::unique_ptr<NearestSource> nearest_source;
+    ProxiedMesh proxied;                  // `skeleton` and `auto` only: what is analysed
+    AnalysedMesh analysed;                // `skeleton` and `auto` only (of proxied.working())
+    std::vector<int> triangle_labels;
+    std::vector<int> working_labels;      // per triangle of proxied.working()
+    std::vector<int> node_labels;         // source skeleton node -> majority part (of proxied.working())
+    AreaShares shares;                    // part -> share of the source's area
+    // With skeleton_transfer.second_opinion: the source analysed on the other vertex numbering
+    // (analysis.canonical_order flipped) and its skeleton nodes' parts.
+    AnalysedMesh analysed_second;
+    std::vector<int> node_labels_second;
+
+    std::vector<int> nearest(const Mesh& target, const Progress& progress, Report& report) const;
+    // The skeleton chain; with skeleton_transfer.second_opinion on both vertex numberings, the
+    // result whose part areas on `body` are nearer the source's.
+    std::vector<int> skeleton(const Mesh& target, const TargetBody& body,
+                              const Progress& progress, Report& report) const;
+    // One realization of the chain on a proxied target; `second`: on the other vertex numbering.
+    std::vector<int> skeleton_on(const ProxiedMesh& target, bool second, const Progress& progress,
+                                 Report& report) const;
+    std::vector<int> automatic(const Mesh& target, const Progress& progress, TargetResult& result) const;
+};
+
 
 std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progress& progress,
                                                Report& report) const {
@@ -178,15 +226,72 @@ std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progres
     return labels;
 }
 
-std::vector<int> PreparedSource::Impl::skeleton(const Mesh& target, const Progress& progress,
-                                                Report& report) const {
+std::vector<int> PreparedSource::Impl::skeleton(const Mesh& target, const TargetBody& body,
+                                                const Progress& progress, Report& report) const {
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
+    if (!options.skeleton_transfer.second_opinion) return skeleton_on(t, false, progress, report);
+    // The two realizations in parallel, each with its own report; the progress is their mean.
+    struct Realization {
+        std::vector<int> labels;
+        Report report;
+        std::exception_ptr error;
+        double share_distance = 1.0;
+        std::string what;
+    } runs[2];
+    std::mutex progress_mutex;
+    double fractions[2] = {0.0, 0.0};
+    auto run = [&](int k) {
+        const Progress p(
+            [&, k](double f, const std::string& what) {
+                std::lock_guard<std::mutex> lock(progress_mutex);
+                fractions[k] = std::max(fractions[k], f);
+                progress.report(0.5 * (fractions[0] + fractions[1]), what);
+            },
+            progress.cancel_token());
+        try {
+            runs[k].labels = skeleton_on(t, k == 1, p, runs[k].report);
+            runs[k].share_distance = share_distance(body.shares(runs[k].labels), shares);
+        } catch (const std::bad_alloc&) {
+            runs[k].error = std::current_exception();
+            runs[k].what = "out of memory";
+        } catch (const std::exception& e) {
+            runs[k].error = std::current_exception();
+            runs[k].what = e.what();
+        }
+    };
+    tbb::parallel_invoke([&] { run(0); }, [&] { run(1); });
+    for (const Realization& r : runs)
+        if (r.error) rethrow_if_cancelled(r.error);
+    if (runs[0].error && runs[1].error) std::rethrow_exception(runs[0].error);
+    const int k = runs[1].error || (!runs[0].error && runs[0].share_distance <= runs[1].share_distance)
+                      ? 0 : 1;
+    report.merge(runs[k].report);
+    for (const auto& [stage, seconds] : runs[1 - k].report.seconds())
+        report.add_seconds(stage, seconds);
+    nlohmann::json distances = nlohmann::json::array();
+    for (const Realization& r : runs)
+        distances.push_back(r.error ? nlohmann::json() : nlohmann::json(r.share_distance));
+    report.data()["skeleton_second_opinion"] = {
+        {"chosen", k == 0 ? "first" : "second"}, {"share_distance", distances}};
+    if (runs[1 - k].error)
+        report.warn("skeleton_realization_failed",
+                    std::string("the skeleton chain on the ") + (k == 0 ? "second" : "first") +
+                        " vertex numbering failed (" + runs[1 - k].what + "); the other decided",
+                    "target");
+    return std::move(runs[k].labels);
+}
+
+std::vector<int> PreparedSource::Impl::skeleton_on(const ProxiedMesh& t, bool second,
+                                                   const Progress& progress, Report& report) const {
+    AnalysisOptions analysis = options.analysis;
+    if (second) analysis.canonical_order = !analysis.canonical_order;
     const AnalysedMesh target_analysis =
-        analyse_mesh(t.working(), options.analysis, options.skeleton, progress, report);
-    return input_labels(t, transfer_by_skeleton(proxied.working(), analysed, working_labels,
-                                                node_labels, t.working(), target_analysis,
-                                                options.correspond, options.skeleton_transfer,
-                                                progress, report));
+        analyse_mesh(t.working(), analysis, options.skeleton, progress, report);
+    return input_labels(t, transfer_by_skeleton(proxied.working(), second ? analysed_second : analysed,
+                                                working_labels,
+                                                second ? node_labels_second : node_labels,
+                                                t.working(), target_analysis, options.correspond,
+                                                options.skeleton_transfer, progress, report));
 }
 
 std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progress& progress,
@@ -194,18 +299,9 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     Report& report = result.report;
     const AutoOptions& ao = options.auto_method;
     const Progress align_progress = sub_progress(progress, 0.0, 0.15);
-    Mesh body;
-    std::vector<int> kept;
-    const std::vector<RigidAlignment> alignments = nearest_source->align_candidates(
-        alignment_body(target, options.proxy, body, kept), align_progress, report);
-    // The plausibility of the part areas is judged on the body too: the small pieces only
-    // repeat the part of the body around them.
-    auto body_shares = [&](const std::vector<int>& labels) {
-        if (kept.empty()) return part_area_shares(target, labels);
-        std::vector<int> sub(kept.size());
-        for (size_t i = 0; i < kept.size(); ++i) sub[i] = labels[kept[i]];
-        return part_area_shares(body, sub);
-    };
+    const TargetBody body(target, options.proxy);
+    const std::vector<RigidAlignment> alignments =
+        nearest_source->align_candidates(body.mesh(), align_progress, report);
     AutoCandidate rigid;
     rigid.triangle_labels = nearest_source->transfer(target, alignments.front(), align_progress, report);
     relabel_small_pieces_of_input(target, options.proxy, rigid.triangle_labels, report);
@@ -213,12 +309,12 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     rigid.chamfer = alignments.front().chamfer;
     AutoCandidate skel;
     try {
-        skel.triangle_labels = skeleton(target, sub_progress(progress, 0.15, 1.0), report);
+        skel.triangle_labels = skeleton(target, body, sub_progress(progress, 0.15, 1.0), report);
         skel.ok = true;
         const auto& d = report.data()["skeleton_transfer"];
         const double nodes = d.value("target_nodes", 0.0);
         skel.matched_share = nodes > 0 ? d.value("target_nodes_matched", 0.0) / nodes : 0.0;
-        skel.share_distance = share_distance(body_shares(skel.triangle_labels), shares);
+        skel.share_distance = share_distance(body.shares(skel.triangle_labels), shares);
     } catch (const CancelledError&) {
         throw;
     } catch (const std::bad_alloc&) {
@@ -258,7 +354,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         result.alternatives["nearest_guided"] =
             polygon_labels_from_triangles(target, rigid.triangle_labels);
     }
-    rigid.share_distance = share_distance(body_shares(rigid.triangle_labels), shares);
+    rigid.share_distance = share_distance(body.shares(rigid.triangle_labels), shares);
     if (skel.ok)
         skel.agreement = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
     AutoChoice choice = choose_auto(rigid, skel, ao);
@@ -305,7 +401,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
-    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}}) {
+    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
@@ -328,10 +424,32 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     if (options.method != "nearest") {
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
-        impl_->analysed = analyse_mesh(working, options.analysis, options.skeleton, Progress(), report);
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
-        impl_->node_labels =
-            majority_node_labels(impl_->analysed.skeleton, working, impl_->working_labels);
+        auto analyse = [&](bool second, Report& r) {
+            AnalysisOptions analysis = options.analysis;
+            if (second) analysis.canonical_order = !analysis.canonical_order;
+            AnalysedMesh& a = second ? impl_->analysed_second : impl_->analysed;
+            a = analyse_mesh(working, analysis, options.skeleton, Progress(), r);
+            (second ? impl_->node_labels_second : impl_->node_labels) =
+                majority_node_labels(a.skeleton, working, impl_->working_labels);
+        };
+        if (options.skeleton_transfer.second_opinion) {
+            // Both numberings at once; the second's warnings repeat the first's, its times count.
+            Report second;
+            std::exception_ptr error;
+            tbb::parallel_invoke([&] { analyse(false, report); },
+                                 [&] {
+                                     try {
+                                         analyse(true, second);
+                                     } catch (...) {
+                                         error = std::current_exception();
+                                     }
+                                 });
+            if (error) std::rethrow_exception(error);
+            for (const auto& [stage, seconds] : second.seconds()) report.add_seconds(stage, seconds);
+        } else {
+            analyse(false, report);
+        }
         report.data()["source_skeleton"] = {
             {"nodes", impl_->analysed.skeleton.node_count()},
             {"links", impl_->analysed.skeleton.links.size()}};
@@ -350,7 +468,8 @@ TargetResult PreparedSource::transfer(const Mesh& target, const Progress& progre
         progress.check();
         const TransferOptions& o = impl_->options;
         std::vector<int> tri;
-        if (o.method == "skeleton") tri = impl_->skeleton(target, progress, result.report);
+        if (o.method == "skeleton")
+            tri = impl_->skeleton(target, TargetBody(target, o.proxy), progress, result.report);
         else if (o.method == "nearest") tri = impl_->nearest(target, progress, result.report);
         else tri = impl_->automatic(target, progress, result);
         result.labels = polygon_labels_from_triangles(target, tri);
@@ -397,7 +516,9 @@ std::vector<TargetResult> transfer_labels(const Mesh& source, const Labels& labe
     const int jobs = options.jobs > 0
                          ? options.jobs
                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    tbb::task_arena arena(std::min(std::max(1, n), jobs));
+    // All `jobs` threads even for fewer targets: the stages' own loops (and the skeleton chain's
+    // two realizations) use the ones the targets leave free.
+    tbb::task_arena arena(jobs);
     arena.execute([&] {
         tbb::parallel_for(0, n, 1, [&](int i) {
             if (progress.cancelled()) {
