@@ -5,7 +5,9 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 namespace segtransfer {
 
@@ -38,6 +40,24 @@ public:
 private:
     ProgressCallback callback_;
     std::shared_ptr<CancelToken> cancel_;
+};
+
+//! The progress of `parts` sub-tasks that run at once, reported to `parent` as their mean (each
+//! part's fraction and the mean never decrease). Parts report from any thread; the parent's
+//! callback is called by one at a time.
+class MeanProgress {
+public:
+    MeanProgress(const Progress& parent, int parts) : parent_(parent), fractions_(parts, 0.0) {}
+
+    void report(int part, double fraction, const std::string& what);
+    //! A Progress that reports as `part`, with the parent's cancellation.
+    Progress part(int part);
+
+private:
+    const Progress& parent_;
+    std::vector<double> fractions_;
+    double reported_ = 0.0;
+    std::mutex mutex_;
 };
 
 }  // namespace segtransfer

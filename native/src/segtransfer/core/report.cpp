@@ -32,9 +32,13 @@ double Report::counter(const std::string& name) const {
 
 void Report::merge(const Report& other) {
     warnings_.insert(warnings_.end(), other.warnings_.begin(), other.warnings_.end());
-    for (const auto& [k, v] : other.seconds_) seconds_[k] += v;
+    merge_seconds(other);
     for (const auto& [k, v] : other.counters_) counters_[k] = v;
     for (const auto& [k, v] : other.data_.items()) data_[k] = v;
+}
+
+void Report::merge_seconds(const Report& other) {
+    for (const auto& [k, v] : other.seconds_) seconds_[k] += v;
 }
 
 nlohmann::json Report::to_json() const {

@@ -44,6 +44,8 @@ public:
 
     //! Appends everything of `other`, prefixing nothing (stage names are already unique).
     void merge(const Report& other);
+    //! Adds `other`'s stage times only (work done for a result that was not kept).
+    void merge_seconds(const Report& other);
     nlohmann::json to_json() const;
 
 private:

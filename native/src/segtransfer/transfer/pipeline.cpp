@@ -9,12 +9,13 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
-#include <mutex>
 #include <new>
-#include <exception>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -155,32 +156,36 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
 class TargetBody {
 public:
     TargetBody(const Mesh& mesh, const ProxyOptions& options)
-        : mesh_(mesh), body_(&alignment_body(mesh, options, storage_, kept_)) {}
+        : body_(&alignment_body(mesh, options, storage_, kept_)) {}
     TargetBody(const TargetBody&) = delete;
     TargetBody& operator=(const TargetBody&) = delete;
 
     const Mesh& mesh() const { return *body_; }
     AreaShares shares(const std::vector<int>& triangle_labels) const {
-        if (kept_.empty()) return part_area_shares(mesh_, triangle_labels);
+        if (kept_.empty()) return part_area_shares(*body_, triangle_labels);  // the mesh itself
         std::vector<int> sub(kept_.size());
         for (size_t i = 0; i < kept_.size(); ++i) sub[i] = triangle_labels[kept_[i]];
-        return part_area_shares(storage_, sub);
+        return part_area_shares(*body_, sub);
     }
 
 private:
-    const Mesh& mesh_;
     Mesh storage_;
     std::vector<int> kept_;
     const Mesh* body_;
 };
 
-// Rethrows a realization's cancellation; any other error is left to the caller.
-void rethrow_if_cancelled(const std::exception_ptr& error) {
+// What went wrong, for a report; a cancellation is rethrown.
+std::string error_text(const std::exception_ptr& error) {
     try {
         std::rethrow_exception(error);
     } catch (const CancelledError&) {
         throw;
+    } catch (const std::bad_alloc&) {
+        return "out of memory";
+    } catch (const std::exception& e) {
+        return e.what();
     } catch (...) {
+        return "unknown error";
     }
 }
 
@@ -202,17 +207,29 @@ struct PreparedSource::Impl {
     AnalysedMesh analysed_second;
     std::vector<int> node_labels_second;
 
+    // The skeleton chain's result and its part areas' distance from the source's (on the
+    // target's body; measured when a body is given or the second opinion needs it, else 1).
+    struct SkeletonRun {
+        std::vector<int> labels;
+        double share_distance = 1.0;
+    };
+
+    // analysis options of one vertex numbering (`second`: canonical_order flipped)
+    AnalysisOptions analysis_options(bool second) const {
+        AnalysisOptions analysis = options.analysis;
+        if (second) analysis.canonical_order = !analysis.canonical_order;
+        return analysis;
+    }
     std::vector<int> nearest(const Mesh& target, const Progress& progress, Report& report) const;
     // The skeleton chain; with skeleton_transfer.second_opinion on both vertex numberings, the
-    // result whose part areas on `body` are nearer the source's.
-    std::vector<int> skeleton(const Mesh& target, const TargetBody& body,
-                              const Progress& progress, Report& report) const;
+    // result whose part areas are nearer the source's.
+    SkeletonRun skeleton(const Mesh& target, const TargetBody* body, const Progress& progress,
+                         Report& report) const;
     // One realization of the chain on a proxied target; `second`: on the other vertex numbering.
     std::vector<int> skeleton_on(const ProxiedMesh& target, bool second, const Progress& progress,
                                  Report& report) const;
     std::vector<int> automatic(const Mesh& target, const Progress& progress, TargetResult& result) const;
 };
-
 
 std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progress& progress,
                                                Report& report) const {
@@ -226,67 +243,64 @@ std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progres
     return labels;
 }
 
-std::vector<int> PreparedSource::Impl::skeleton(const Mesh& target, const TargetBody& body,
-                                                const Progress& progress, Report& report) const {
+PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& target,
+                                                                 const TargetBody* body,
+                                                                 const Progress& progress,
+                                                                 Report& report) const {
+    const bool two = options.skeleton_transfer.second_opinion;
+    std::optional<TargetBody> own;
+    if (!body && two) body = &own.emplace(target, options.proxy);
+    auto distance = [&](const std::vector<int>& labels) {
+        return share_distance(body->shares(labels), shares);
+    };
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
-    if (!options.skeleton_transfer.second_opinion) return skeleton_on(t, false, progress, report);
+    if (!two) {
+        SkeletonRun run{skeleton_on(t, false, progress, report)};
+        if (body) run.share_distance = distance(run.labels);
+        return run;
+    }
     // The two realizations in parallel, each with its own report; the progress is their mean.
     struct Realization {
-        std::vector<int> labels;
+        SkeletonRun run;
         Report report;
         std::exception_ptr error;
-        double share_distance = 1.0;
-        std::string what;
     } runs[2];
-    std::mutex progress_mutex;
-    double fractions[2] = {0.0, 0.0};
-    auto run = [&](int k) {
-        const Progress p(
-            [&, k](double f, const std::string& what) {
-                std::lock_guard<std::mutex> lock(progress_mutex);
-                fractions[k] = std::max(fractions[k], f);
-                progress.report(0.5 * (fractions[0] + fractions[1]), what);
-            },
-            progress.cancel_token());
+    MeanProgress mean(progress, 2);
+    auto realize = [&](int k) {
         try {
-            runs[k].labels = skeleton_on(t, k == 1, p, runs[k].report);
-            runs[k].share_distance = share_distance(body.shares(runs[k].labels), shares);
-        } catch (const std::bad_alloc&) {
+            runs[k].run.labels = skeleton_on(t, k == 1, mean.part(k), runs[k].report);
+            runs[k].run.share_distance = distance(runs[k].run.labels);
+        } catch (...) {
             runs[k].error = std::current_exception();
-            runs[k].what = "out of memory";
-        } catch (const std::exception& e) {
-            runs[k].error = std::current_exception();
-            runs[k].what = e.what();
         }
     };
-    tbb::parallel_invoke([&] { run(0); }, [&] { run(1); });
-    for (const Realization& r : runs)
-        if (r.error) rethrow_if_cancelled(r.error);
+    tbb::parallel_invoke([&] { realize(0); }, [&] { realize(1); });
+    std::string errors[2];
+    for (int i = 0; i < 2; ++i)
+        if (runs[i].error) errors[i] = error_text(runs[i].error);  // rethrows a cancellation
     if (runs[0].error && runs[1].error) std::rethrow_exception(runs[0].error);
-    const int k = runs[1].error || (!runs[0].error && runs[0].share_distance <= runs[1].share_distance)
-                      ? 0 : 1;
+    const int k =
+        runs[1].error || (!runs[0].error && runs[0].run.share_distance <= runs[1].run.share_distance)
+            ? 0 : 1;
     report.merge(runs[k].report);
-    for (const auto& [stage, seconds] : runs[1 - k].report.seconds())
-        report.add_seconds(stage, seconds);
+    report.merge_seconds(runs[1 - k].report);
     nlohmann::json distances = nlohmann::json::array();
     for (const Realization& r : runs)
-        distances.push_back(r.error ? nlohmann::json() : nlohmann::json(r.share_distance));
+        distances.push_back(r.error ? nlohmann::json() : nlohmann::json(r.run.share_distance));
     report.data()["skeleton_second_opinion"] = {
         {"chosen", k == 0 ? "first" : "second"}, {"share_distance", distances}};
     if (runs[1 - k].error)
         report.warn("skeleton_realization_failed",
                     std::string("the skeleton chain on the ") + (k == 0 ? "second" : "first") +
-                        " vertex numbering failed (" + runs[1 - k].what + "); the other decided",
+                        " vertex numbering failed (" + errors[1 - k] + "); the other decided",
                     "target");
-    return std::move(runs[k].labels);
+    return std::move(runs[k].run);
 }
 
 std::vector<int> PreparedSource::Impl::skeleton_on(const ProxiedMesh& t, bool second,
                                                    const Progress& progress, Report& report) const {
-    AnalysisOptions analysis = options.analysis;
-    if (second) analysis.canonical_order = !analysis.canonical_order;
     const AnalysedMesh target_analysis =
-        analyse_mesh(t.working(), analysis, options.skeleton, progress, report);
+        analyse_mesh(t.working(), analysis_options(second), options.skeleton, progress, report);
     return input_labels(t, transfer_by_skeleton(proxied.working(), second ? analysed_second : analysed,
                                                 working_labels,
                                                 second ? node_labels_second : node_labels,
@@ -309,12 +323,13 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     rigid.chamfer = alignments.front().chamfer;
     AutoCandidate skel;
     try {
-        skel.triangle_labels = skeleton(target, body, sub_progress(progress, 0.15, 1.0), report);
+        SkeletonRun run = skeleton(target, &body, sub_progress(progress, 0.15, 1.0), report);
+        skel.triangle_labels = std::move(run.labels);
+        skel.share_distance = run.share_distance;
         skel.ok = true;
         const auto& d = report.data()["skeleton_transfer"];
         const double nodes = d.value("target_nodes", 0.0);
         skel.matched_share = nodes > 0 ? d.value("target_nodes_matched", 0.0) / nodes : 0.0;
-        skel.share_distance = share_distance(body.shares(skel.triangle_labels), shares);
     } catch (const CancelledError&) {
         throw;
     } catch (const std::bad_alloc&) {
@@ -426,27 +441,17 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         const Mesh& working = impl_->proxied.working();
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
         auto analyse = [&](bool second, Report& r) {
-            AnalysisOptions analysis = options.analysis;
-            if (second) analysis.canonical_order = !analysis.canonical_order;
             AnalysedMesh& a = second ? impl_->analysed_second : impl_->analysed;
-            a = analyse_mesh(working, analysis, options.skeleton, Progress(), r);
+            a = analyse_mesh(working, impl_->analysis_options(second), options.skeleton, Progress(), r);
             (second ? impl_->node_labels_second : impl_->node_labels) =
                 majority_node_labels(a.skeleton, working, impl_->working_labels);
         };
         if (options.skeleton_transfer.second_opinion) {
-            // Both numberings at once; the second's warnings repeat the first's, its times count.
+            // Both numberings at once (parallel_invoke passes an error on); the second's warnings
+            // repeat the first's, its times count.
             Report second;
-            std::exception_ptr error;
-            tbb::parallel_invoke([&] { analyse(false, report); },
-                                 [&] {
-                                     try {
-                                         analyse(true, second);
-                                     } catch (...) {
-                                         error = std::current_exception();
-                                     }
-                                 });
-            if (error) std::rethrow_exception(error);
-            for (const auto& [stage, seconds] : second.seconds()) report.add_seconds(stage, seconds);
+            tbb::parallel_invoke([&] { analyse(false, report); }, [&] { analyse(true, second); });
+            report.merge_seconds(second);
         } else {
             analyse(false, report);
         }
@@ -468,8 +473,7 @@ TargetResult PreparedSource::transfer(const Mesh& target, const Progress& progre
         progress.check();
         const TransferOptions& o = impl_->options;
         std::vector<int> tri;
-        if (o.method == "skeleton")
-            tri = impl_->skeleton(target, TargetBody(target, o.proxy), progress, result.report);
+        if (o.method == "skeleton") tri = impl_->skeleton(target, nullptr, progress, result.report).labels;
         else if (o.method == "nearest") tri = impl_->nearest(target, progress, result.report);
         else tri = impl_->automatic(target, progress, result);
         result.labels = polygon_labels_from_triangles(target, tri);
@@ -501,18 +505,8 @@ std::vector<TargetResult> transfer_labels(const Mesh& source, const Labels& labe
     std::vector<TargetResult> results(targets.size());
     const int n = static_cast<int>(targets.size());
     // Each target reports its own fraction; the job's fraction is their mean, never decreasing.
-    std::vector<double> fractions(targets.size(), 0.0);
-    double reported = 0.0;
-    int finished = 0;
-    std::mutex progress_mutex;
-    auto update = [&](int i, double f, const std::string& what) {
-        std::lock_guard<std::mutex> lock(progress_mutex);
-        fractions[i] = std::max(fractions[i], std::min(1.0, f));
-        double sum = 0;
-        for (double x : fractions) sum += x;
-        reported = std::max(reported, sum / std::max(1, n));
-        progress.report(reported, what);
-    };
+    MeanProgress mean(progress, n);
+    std::atomic<int> finished{0};
     const int jobs = options.jobs > 0
                          ? options.jobs
                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -529,16 +523,12 @@ std::vector<TargetResult> transfer_labels(const Mesh& source, const Labels& labe
             const std::string name = "target " + std::to_string(i + 1) + " of " + std::to_string(n);
             Progress target_progress(
                 [&, i, name](double f, const std::string& what) {
-                    update(i, 0.95 * f, name + ": " + what);
+                    mean.report(i, 0.95 * f, name + ": " + what);
                 },
                 progress.cancel_token());
             results[i] = prepared.transfer(*targets[i], target_progress);
-            int count;
-            {
-                std::lock_guard<std::mutex> lock(progress_mutex);
-                count = ++finished;
-            }
-            update(i, 1.0, std::to_string(count) + " of " + std::to_string(n) + " targets done");
+            const int count = ++finished;
+            mean.report(i, 1.0, std::to_string(count) + " of " + std::to_string(n) + " targets done");
         });
     });
     int ok = 0;
