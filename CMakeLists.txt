@@ -57,3 +57,15 @@ endif()
 if(SEGTRANSFER_FUZZ)
   add_subdirectory(native/fuzz)
 endif()
+# Debian 12's oneTBB (2021.8) casts its 0x3 "rehash" marker to a node pointer while iterating a
+# concurrent_hash_map (uxlfoundation/oneTBB#908, #1601; fixed upstream by PR #959 / #1615);
+# OpenVDB's trees iterate one when they are cleared, so UBSan's alignment check stops in the
+# code that holds a grid ("downcast of misaligned address 0x000000000003", docs/reliability.md):
+# the proxy stage and the test shapes. The check stays on everywhere else.
+if(SEGTRANSFER_SANITIZE)
+  foreach(openvdb_user segtransfer_proxy segtransfer_fixtures)
+    if(TARGET ${openvdb_user})
+      target_compile_options(${openvdb_user} PRIVATE -fno-sanitize=alignment)
+    endif()
+  endforeach()
+endif()

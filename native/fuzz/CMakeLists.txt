@@ -1,8 +1,6 @@
-# libFuzzer harnesses (clang only): configure a separate build with
-#   CXX=clang++ cmake -S . -B build/fuzz -G Ninja -DSEGTRANSFER_FUZZ=ON -DSEGTRANSFER_SANITIZE=ON \
-#       -DSEGTRANSFER_PYTHON=OFF -DSEGTRANSFER_TESTS=OFF -DSEGTRANSFER_BENCH=OFF
-#   cmake --build build/fuzz --target fuzz_all
-#   build/fuzz/bin/fuzz_off native/fuzz/corpus/off -max_total_time=60
+# libFuzzer harnesses (clang only), built in the sanitizer build beside the tests:
+#   cmake --preset asan && cmake --build build/asan --target fuzz_all
+#   build/asan/bin/fuzz_off native/fuzz/corpus/off -max_total_time=60
 # The stage libraries get coverage instrumentation (-fsanitize=fuzzer-no-link); each harness
 # links libFuzzer's main. See docs/reliability.md.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -19,15 +17,6 @@ foreach(stage core mesh eval align analysis skeleton correspond proxy transfer)
 endforeach()
 
 # fuzz_off, fuzz_obj and fuzz_ply are one source (fuzz_mesh_file.cpp) built per file extension.
-# Debian 12's oneTBB (2021.8) casts its 0x3 "rehash" marker to a node pointer while iterating a
-# concurrent_hash_map (uxlfoundation/oneTBB#908, #1601; fixed upstream by PR #959 / #1615);
-# OpenVDB's mesh_to_volume iterates one, so UBSan's alignment check stops fuzz_transfer inside
-# the proxy stage ("downcast of misaligned address 0x000000000003", docs/reliability.md). The
-# check stays on everywhere else.
-if(TARGET segtransfer_proxy AND SEGTRANSFER_SANITIZE)
-  target_compile_options(segtransfer_proxy PRIVATE -fno-sanitize=alignment)
-endif()
-
 set(harnesses intake off obj ply seg labels_txt transfer skeleton)
 set(mesh_file_harnesses off obj ply)
 add_custom_target(fuzz_all)

@@ -221,8 +221,12 @@ VolumeResult build_volume(const std::vector<Vec3>& positions,
                                       static_cast<uint32_t>(triangles[i][2]));
         const auto transform = openvdb::math::Transform::createLinearTransform(h);
         openvdb::tools::QuadAndTriangleDataAdapter<openvdb::Vec3s, openvdb::Vec3I> adapter(points, faces);
+        // Through the base class: the conversion OpenVDB's library instantiates for
+        // NullInterrupter (extern template) is used instead of compiling it here again (about
+        // 150 s of a release build); wasInterrupted is virtual, so cancelling still works.
+        openvdb::util::NullInterrupter& base_interrupter = interrupter;
         openvdb::FloatGrid::Ptr grid = openvdb::tools::meshToVolume<openvdb::FloatGrid>(
-            interrupter, adapter, *transform, exterior_band, interior_band, 0);
+            base_interrupter, adapter, *transform, exterior_band, interior_band, 0);
         progress.check();
         const GridBytes bytes = resolution_bytes(*grid);
         const double grid_bytes = bytes.total();
