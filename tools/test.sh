@@ -31,32 +31,35 @@ stage "Sanitizers (build/asan, preset asan: clang, ASan + UBSan, libFuzzer; docs
 # that feed bad input through every stage run in it (labels reliability and mesh: the bad-input
 # corpus, intake, the file readers); SEGTRANSFER_SANITIZE_ALL=1 builds and runs every C++ test
 # there (docs/reliability.md gives the time). The harnesses run for a bounded time each.
-if [ "${SEGTRANSFER_SANITIZE_ALL:-}" = 1 ]; then sanitized_labels=""; else sanitized_labels="reliability|mesh"; fi
+sanitized_labels=$([ "${SEGTRANSFER_SANITIZE_ALL:-}" = 1 ] || echo "reliability|mesh")
 # A build/asan configured by an older set-up with gcc is made again with clang.
 if [ -f build/asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' build/asan/CMakeCache.txt; then
   rm -rf build/asan
 fi
+# The build's targets whose whole name matches an extended regex (test_<stage>, fuzz_<harness>).
+targets() { /usr/bin/cmake --build build/asan --target help 2>/dev/null | sed -n 's/^\([a-z_]*\): phony$/\1/p' | grep -xE "$1"; }
 if /usr/bin/cmake --preset asan >/dev/null \
-   && all_tests=$(/usr/bin/cmake --build build/asan --target help 2>/dev/null | sed -n 's/^\(test_[a-z_]*\): phony$/\1/p') \
-   && if [ -n "$sanitized_labels" ]; then sanitized_tests=$(echo "$all_tests" | grep -xE "test_($sanitized_labels)"); else sanitized_tests=$all_tests; fi \
-   && /usr/bin/cmake --build build/asan -j2 --target $sanitized_tests fuzz_all >build/asan/build.log 2>&1; then
+   && sanitized_tests=$(targets "test_(${sanitized_labels:-[a-z_]+})") \
+   && harnesses=$(targets "fuzz_[a-z_]+" | grep -vx fuzz_all) \
+   && /usr/bin/cmake --build build/asan -j2 --target $sanitized_tests $harnesses >build/asan/build.log 2>&1; then
   ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     /usr/bin/ctest --test-dir build/asan --output-on-failure -j2 -LE slow ${sanitized_labels:+-L "$sanitized_labels"} || status=1
 
-  fuzz_seconds=$([ "${CI:-}" = true ] && echo 10 || echo 5)  # 8 harnesses; longer runs: docs/reliability.md
+  fuzz_seconds=$([ "${CI:-}" = true ] && echo 10 || echo 5)  # per harness; longer runs: docs/reliability.md
   fuzz=build/asan/fuzz
   mkdir -p $fuzz/findings
-  for h in intake off obj ply seg labels_txt transfer skeleton; do
+  for harness in $harnesses; do
+    h=${harness#fuzz_}
     mkdir -p "$fuzz/corpus/$h"
-    if ! build/asan/bin/fuzz_$h "$fuzz/corpus/$h" "native/fuzz/corpus/$h" \
+    if ! build/asan/bin/$harness "$fuzz/corpus/$h" "native/fuzz/corpus/$h" \
          -max_total_time=$fuzz_seconds -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
          -artifact_prefix="$fuzz/findings/$h-" >"$fuzz/$h.log" 2>&1; then
-      echo "fuzz_$h: FOUND A PROBLEM (input in $fuzz/findings/, log $fuzz/$h.log)"
+      echo "$harness: FOUND A PROBLEM (input in $fuzz/findings/, log $fuzz/$h.log)"
       grep -E 'ERROR|finding|SUMMARY' "$fuzz/$h.log" | head -10
       status=1
     fi
-    echo "fuzz_$h: $(sed -n 's/^stat::number_of_executed_units: *//p' "$fuzz/$h.log") executions in ${fuzz_seconds}s"
+    echo "$harness: $(sed -n 's/^stat::number_of_executed_units: *//p' "$fuzz/$h.log") executions in ${fuzz_seconds}s"
   done
 else
   grep -E 'error|Error' build/asan/build.log 2>/dev/null | head -40

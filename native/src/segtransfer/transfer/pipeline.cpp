@@ -250,8 +250,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const bool two = options.skeleton_transfer.second_opinion;
     std::optional<TargetBody> own;
     if (!body && two) body = &own.emplace(target, options.proxy);
-    auto distance = [&](const std::vector<int>& labels) {
-        return share_distance(body->shares(labels), shares);
+    auto distance = [&](const std::vector<int>& triangle_labels) {
+        return share_distance(body->shares(triangle_labels), shares);
     };
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     if (!two) {
@@ -330,12 +330,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         const auto& d = report.data()["skeleton_transfer"];
         const double nodes = d.value("target_nodes", 0.0);
         skel.matched_share = nodes > 0 ? d.value("target_nodes_matched", 0.0) / nodes : 0.0;
-    } catch (const CancelledError&) {
-        throw;
-    } catch (const std::bad_alloc&) {
-        skel.error = "out of memory";
-    } catch (const std::exception& e) {
-        skel.error = e.what();
+    } catch (const std::exception&) {
+        skel.error = error_text(std::current_exception());  // rethrows a cancellation
     }
     result.alternatives["nearest"] = polygon_labels_from_triangles(target, rigid.triangle_labels);
     // The skeleton result picks among rigid alignments of nearly equal fit (symmetric shapes
