@@ -68,7 +68,8 @@ CMAKE=/usr/bin/cmake
 mkdir -p build
 if [ ! -f build/release/build.ninja ]; then
   log "configuring build/release"
-  $CMAKE -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  # CMakePresets.json's `release`: Ninja, Release, unity build (docs/reliability.md, "The suite's time")
+  $CMAKE --preset release \
     -DPython_EXECUTABLE="$ROOT/.venv/bin/python" ${SEGTRANSFER_CMAKE_ARGS:-} >build/configure.log 2>&1 \
     || { tail -30 build/configure.log >&2; log "configure failed (build/configure.log)"; exit 1; }
 fi

@@ -31,7 +31,11 @@ stage "Sanitizers (build/asan, preset asan: clang, ASan + UBSan, libFuzzer; docs
 # that feed bad input through every stage run in it (labels reliability and mesh: the bad-input
 # corpus, intake, the file readers); SEGTRANSFER_SANITIZE_ALL=1 builds and runs every C++ test
 # there (docs/reliability.md gives the time). The harnesses run for a bounded time each.
+# The corpus entries of the skeleton method are left out by default: the auto method's entry runs
+# the same skeleton method on the same input (pipeline.cpp, automatic()), and each takes 15-30 s
+# under the sanitizers.
 sanitized_labels=$([ "${SEGTRANSFER_SANITIZE_ALL:-}" = 1 ] || echo "reliability|mesh")
+sanitized_exclude=$([ "${SEGTRANSFER_SANITIZE_ALL:-}" = 1 ] || echo "^Entries/Corpus[.]GivesItsExpectedOutcome/[^ ]*_skeleton( |$)")
 # A build/asan configured by an older set-up with gcc is made again with clang.
 if [ -f build/asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' build/asan/CMakeCache.txt; then
   rm -rf build/asan
@@ -44,7 +48,8 @@ if /usr/bin/cmake --preset asan >/dev/null \
    && /usr/bin/cmake --build build/asan -j2 --target $sanitized_tests $harnesses >build/asan/build.log 2>&1; then
   ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1 \
   UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    /usr/bin/ctest --test-dir build/asan --output-on-failure -j2 -LE slow ${sanitized_labels:+-L "$sanitized_labels"} || status=1
+    /usr/bin/ctest --test-dir build/asan --output-on-failure -j2 -LE slow \
+      ${sanitized_labels:+-L "$sanitized_labels"} ${sanitized_exclude:+-E "$sanitized_exclude"} || status=1
 
   fuzz_seconds=$([ "${CI:-}" = true ] && echo 10 || echo 5)  # per harness; longer runs: docs/reliability.md
   fuzz=build/asan/fuzz

@@ -66,15 +66,15 @@ void run_pair(const MatchArgs& a) {
                 c.stopped_early ? " (stopped early)" : "", a.out.c_str());
 }
 
-struct Model {
+struct SkeletonModel {
     int id = 0;
     Skeletonised s;
     std::vector<int> node_labels;  // per skeleton node, category-wide label values
 };
 
-Model load_model(const fs::path& psb, const std::string& category, int id,
+SkeletonModel load_skeleton_model(const fs::path& psb, const std::string& category, int id,
                  const TransferOptions& o, std::map<std::string, int>& names) {
-    Model m;
+    SkeletonModel m;
     m.id = id;
     Report report;
     m.s = skeletonise((psb / "off" / (std::to_string(id) + ".off")).string(), o, Progress(), report);
@@ -92,7 +92,7 @@ Model load_model(const fs::path& psb, const std::string& category, int id,
     return m;
 }
 
-struct Row {
+struct MatchRow {
     std::string category;
     int pairs = 0;
     double agreement = 0, agreement_min = 1, matched = 0, tree = 0, tree_max = 0, ms = 0,
@@ -116,19 +116,19 @@ void run_psb(const MatchArgs& a) {
            "\tms_per_pair\tms_max\tstopped_early\n";
     std::printf("%-10s %5s %9s %8s %8s %6s %6s %8s %8s\n", "category", "pairs", "agreement",
                 "min", "matched", "tree", "max", "ms/pair", "ms max");
-    std::vector<Row> rows;
+    std::vector<MatchRow> rows;
     for (const std::string& category : categories) {
         std::vector<int> ids = psb_category_ids(psb, category);
         if (ids.size() < 2) continue;
         if (a.limit > 0 && static_cast<int>(ids.size()) > a.limit + 1) ids.resize(a.limit + 1);
         std::map<std::string, int> names;
-        const Model source = load_model(psb, category, ids[0], o, names);
-        Row r;
+        const SkeletonModel source = load_skeleton_model(psb, category, ids[0], o, names);
+        MatchRow r;
         r.category = category;
         for (size_t i = 1; i < ids.size(); ++i) {
-            Model target;
+            SkeletonModel target;
             try {
-                target = load_model(psb, category, ids[i], o, names);
+                target = load_skeleton_model(psb, category, ids[i], o, names);
             } catch (const Error& e) {
                 std::cerr << "segtransfer: " << category << " " << ids[i] << ": " << e.what() << "\n";
                 continue;
@@ -166,7 +166,7 @@ void run_psb(const MatchArgs& a) {
     }
     double sum = 0;
     int count = 0;
-    for (const Row& r : rows)
+    for (const MatchRow& r : rows)
         if (std::find(kArticulated.begin(), kArticulated.end(), r.category) != kArticulated.end())
             sum += r.agreement, ++count;
     if (count > 0) {

@@ -1,4 +1,5 @@
 #include "fixtures/broken_meshes.h"
+#include "mesh/test_files.h"
 #include "segtransfer/core/errors.h"
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/mesh/triangulate.h"
@@ -14,18 +15,10 @@
 #include <vector>
 
 using namespace segtransfer;
+using segtransfer::testing_files::intake;
 namespace fx = segtransfer::fixtures;
 
 namespace {
-
-Mesh intake(const PolygonSoup& soup, Report& report, IntakeOptions options = {}) {
-    return intake_polygons(soup, options, report);
-}
-
-Mesh intake(const PolygonSoup& soup) {
-    Report report;
-    return intake_polygons(soup, IntakeOptions{}, report);
-}
 
 // The InputError message of intake on `soup`, or "" when it was accepted.
 std::string intake_error(const PolygonSoup& soup, IntakeOptions options = {}) {

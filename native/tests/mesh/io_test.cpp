@@ -16,6 +16,7 @@
 
 using namespace segtransfer;
 namespace fx = segtransfer::fixtures;
+using segtransfer::testing_files::contains;
 using segtransfer::testing_files::TempDir;
 
 namespace {
@@ -27,10 +28,6 @@ std::string read_error(const std::string& path) {
         return e.what();
     }
     return "";
-}
-
-bool contains(const std::string& s, const std::string& part) {
-    return s.find(part) != std::string::npos;
 }
 
 void expect_same_soup(const PolygonSoup& a, const PolygonSoup& b) {

@@ -10,14 +10,11 @@
 
 using namespace segtransfer;
 namespace fx = segtransfer::fixtures;
+using segtransfer::testing_files::contains;
+using segtransfer::testing_files::intake;
 using segtransfer::testing_files::TempDir;
 
 namespace {
-
-Mesh intake(const PolygonSoup& soup) {
-    Report report;
-    return intake_polygons(soup, IntakeOptions{}, report);
-}
 
 template <class F>
 std::string error_of(F&& f) {
@@ -27,10 +24,6 @@ std::string error_of(F&& f) {
         return e.what();
     }
     return "";
-}
-
-bool contains(const std::string& s, const std::string& part) {
-    return s.find(part) != std::string::npos;
 }
 
 }  // namespace

@@ -1,5 +1,9 @@
 #pragma once
-// Helpers of the mesh tests: a fresh temporary folder per test, raw file writes, psb lookup.
+// Helpers of the mesh tests: a fresh temporary folder per test, raw file writes, psb lookup,
+// intake with the default options, substring test.
+
+#include "segtransfer/core/report.h"
+#include "segtransfer/mesh/intake.h"
 
 #include <gtest/gtest.h>
 
@@ -37,6 +41,19 @@ private:
 inline std::string psb_dir() {
     const std::filesystem::path dir = std::filesystem::path(SEGTRANSFER_SOURCE_DIR) / "build" / "psb";
     return std::filesystem::is_directory(dir / "off") ? dir.string() : std::string();
+}
+
+//! The intake with `options` (default ones), its warnings in `report` or dropped.
+inline Mesh intake(const PolygonSoup& soup, Report& report, const IntakeOptions& options = {}) {
+    return intake_polygons(soup, options, report);
+}
+inline Mesh intake(const PolygonSoup& soup) {
+    Report report;
+    return intake(soup, report);
+}
+
+inline bool contains(const std::string& s, const std::string& part) {
+    return s.find(part) != std::string::npos;
 }
 
 }  // namespace segtransfer::testing_files

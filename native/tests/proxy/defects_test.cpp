@@ -2,6 +2,7 @@
 
 #include "fixtures/defects.h"
 #include "fixtures/shapes.h"
+#include "proxy/defect_intake.h"
 
 #include "segtransfer/align/nearest.h"
 #include "segtransfer/analysis/mesh_topology.h"
@@ -17,6 +18,8 @@
 
 namespace segtransfer {
 namespace {
+
+using proxy_tests::intake;
 
 using fixtures::DefectKind;
 
@@ -36,13 +39,6 @@ const Clean& clean_biped() {
         return out;
     }();
     return c;
-}
-
-Mesh intake(const PolygonSoup& soup, bool allow_non_manifold = true) {
-    IntakeOptions o;
-    o.allow_non_manifold = allow_non_manifold;
-    Report r;
-    return intake_polygons(soup, o, r);
 }
 
 // Share of the defective mesh's area whose ground truth is the label of the nearest clean
@@ -78,7 +74,9 @@ TEST(Defects, EachKindMakesItsDefectAndKeepsTheTruth) {
             const auto quads = std::count(d.soup.sizes.begin(), d.soup.sizes.end(), 4);
             EXPECT_GT(quads, static_cast<long>(0.6 * d.soup.sizes.size()));
         }
-        if (kind == DefectKind::Hole || all) EXPECT_GE(m.stats.boundary_loops, 1);
+        if (kind == DefectKind::Hole || all) {
+            EXPECT_GE(m.stats.boundary_loops, 1);
+        }
         if (kind == DefectKind::Pieces) {
             EXPECT_EQ(m.stats.components, 1 + 2 + 3);  // body, 2 eyes, 3 buttons
             EXPECT_GT(d.eye_polygons, 0);
@@ -183,8 +181,9 @@ TEST(Defects, HoleAroundAGivenCentre) {
     const MeshTopology topo = build_topology(m);
     for (int t = 0; t < m.triangle_count(); ++t)
         for (int e = 0; e < 3; ++e)
-            if (topo.triangle_neighbors[t][e] < 0)
+            if (topo.triangle_neighbors[t][e] < 0) {
                 EXPECT_LT((m.positions[m.triangles[t][e]] - o.hole_center).norm(), 1.5 * radius);
+            }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include "analysis/test_shapes.h"
 #include "fixtures/defects.h"
 #include "fixtures/shapes.h"
+#include "proxy/defect_intake.h"
 
 #include "segtransfer/analysis/mesh_topology.h"
 #include "segtransfer/core/errors.h"
@@ -18,6 +19,8 @@
 
 namespace segtransfer {
 namespace {
+
+using proxy_tests::intake;
 
 using fixtures::DefectKind;
 
@@ -52,13 +55,6 @@ double agreement(const Mesh& m, const std::vector<int>& a, const std::vector<int
         if (a[t] == b[t]) same += w;
     }
     return same / all;
-}
-
-Mesh intake(const PolygonSoup& soup) {
-    IntakeOptions o;
-    o.allow_non_manifold = true;
-    Report r;
-    return intake_polygons(soup, o, r);
 }
 
 struct Labelled {
@@ -410,7 +406,9 @@ TEST(Proxy, SmallEyesTakeTheBodyLabelAroundThem) {
     std::vector<int> direct = tri;
     relabel_small_pieces(p, mesh, direct);
     for (int t = 0; t < mesh.triangle_count(); ++t)
-        if (mesh.triangle_polygon[t] >= first_eye) EXPECT_EQ(direct[t], head);
+        if (mesh.triangle_polygon[t] >= first_eye) {
+            EXPECT_EQ(direct[t], head);
+        }
 }
 
 TEST(Proxy, VolumeProxySizeFollowsTheInput) {

@@ -14,24 +14,20 @@
 
 namespace segtransfer::align_detail {
 
-namespace {
-
-struct Cloud {
-    std::vector<Vec3> points;
-    std::size_t kdtree_get_point_count() const { return points.size(); }
-    double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][d]; }
-    template <class Box>
-    bool kdtree_get_bbox(Box&) const {
-        return false;
-    }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
-                                                 Cloud, 3, std::uint32_t>;
-
-}  // namespace
-
+// The k-d tree's types are the Impl's own (not in an anonymous namespace: Impl has linkage).
 struct PointTree::Impl {
+    struct Cloud {
+        std::vector<Vec3> points;
+        std::size_t kdtree_get_point_count() const { return points.size(); }
+        double kdtree_get_pt(std::size_t i, std::size_t d) const { return points[i][d]; }
+        template <class Box>
+        bool kdtree_get_bbox(Box&) const {
+            return false;
+        }
+    };
+    using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
+                                                     Cloud, 3, std::uint32_t>;
+
     Cloud cloud;
     std::vector<Vec3> normals;
     std::unique_ptr<Tree> tree;
@@ -41,7 +37,7 @@ PointTree::PointTree(Samples samples) : impl_(std::make_unique<Impl>()) {
     ST_ASSERT(!samples.points.empty(), "a point tree needs at least one point");
     impl_->cloud.points = std::move(samples.points);
     impl_->normals = std::move(samples.normals);
-    impl_->tree = std::make_unique<Tree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+    impl_->tree = std::make_unique<Impl::Tree>(3, impl_->cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
 }
 
 PointTree::~PointTree() = default;

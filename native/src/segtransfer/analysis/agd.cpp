@@ -12,12 +12,6 @@
 
 namespace segtransfer {
 
-namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-}  // namespace
-
 std::vector<double> edge_geodesic_distances(const Mesh& mesh, const MeshTopology& topo, int source) {
     const auto len = edge_lengths(mesh, topo);
     std::vector<double> dist(mesh.vertex_count(), kInf);

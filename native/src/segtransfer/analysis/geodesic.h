@@ -7,6 +7,7 @@
 #include "segtransfer/core/mesh.h"
 
 #include <algorithm>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -20,6 +21,9 @@ inline std::vector<double> edge_lengths(const Mesh& mesh, const MeshTopology& to
             len[k] = (mesh.positions[v] - mesh.positions[topo.vertex_neighbors[k]]).norm();
     return len;
 }
+
+//! The distance of a vertex not reached (yet).
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using HeapItem = std::pair<double, int>;
 

@@ -1,5 +1,6 @@
 #include "segtransfer/analysis/msp.h"
 
+#include "segtransfer/analysis/geodesic.h"
 #include "segtransfer/analysis/vertex_sampling.h"
 
 #include <tbb/blocked_range.h>
@@ -13,8 +14,6 @@
 namespace segtransfer {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Symbolic perturbation: a vertex exactly on the plane counts as being on the positive side,
 // so every triangle not touching v is cut by the plane in zero or two edges.

@@ -2,6 +2,7 @@
 // along edges and the Cut Discrepancy (Chen et al. 2009, section 4.1).
 
 #include "segtransfer/core/errors.h"
+#include "segtransfer/core/union_find.h"
 #include "segtransfer/eval/metrics.h"
 
 #include <algorithm>
@@ -77,14 +78,7 @@ void check_per_triangle(const Mesh& mesh, const std::vector<int>& labels, const 
                          " triangles");
 }
 
-// Union-find with path halving; union by smaller root keeps the result deterministic.
-int find_root(std::vector<int>& parent, int x) {
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    return x;
-}
+// Union-find (core/union_find.h); union by smaller root keeps the result deterministic.
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 #include "segtransfer/analysis/mesh_topology.h"
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/labels.h"
+#include "segtransfer/core/union_find.h"
 #include "segtransfer/proxy/internal.h"
 
 #include <tbb/blocked_range.h>
@@ -54,13 +55,6 @@ void check_options(const ProxyOptions& o) {
                          std::to_string(o.weld_tolerance));
 }
 
-int find_root(std::vector<int>& parent, int x) {
-    while (parent[x] != x) {
-        parent[x] = parent[parent[x]];
-        x = parent[x];
-    }
-    return x;
-}
 
 // Pieces of a triangle soup: union-find over vertices through triangles. Returns the piece of
 // every triangle (numbered from 0 in order of first appearance) and the piece count.

@@ -107,12 +107,6 @@ std::vector<std::vector<int>> build_chains(const Work& w) {
     return chains;
 }
 
-double chain_length(const Work& w, const std::vector<int>& c) {
-    double s = 0.0;
-    for (size_t i = 1; i < c.size(); ++i) s += (w.g.position[c[i]] - w.g.position[c[i - 1]]).norm();
-    return s;
-}
-
 // Genus of each mesh component, (2 - chi - boundary loops) / 2.
 std::vector<int> component_genus(const Mesh& mesh, const MeshTopology& topo) {
     const int nc = topo.component_count;

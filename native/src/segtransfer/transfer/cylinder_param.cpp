@@ -1,5 +1,7 @@
 #include "segtransfer/transfer/cylinder_param.h"
 
+#include "segtransfer/core/union_find.h"
+
 #include <Eigen/Geometry>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -32,10 +34,6 @@ double wrap01(double x) {
     return x >= 1.0 ? 0.0 : x;
 }
 
-int find_root(std::vector<int>& p, int x) {
-    while (p[x] != x) x = p[x] = p[p[x]];
-    return x;
-}
 
 // Half the cotangent of the angle at corner c of triangle (a, b, c) opposite edge a-b.
 double half_cot(const Vec3& a, const Vec3& b, const Vec3& c) {

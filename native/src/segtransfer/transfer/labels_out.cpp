@@ -1,6 +1,7 @@
 #include "segtransfer/transfer/labels_out.h"
 
 #include "segtransfer/core/errors.h"
+#include "segtransfer/core/union_find.h"
 #include "segtransfer/mesh/intake.h"
 
 #include <algorithm>
@@ -69,10 +70,6 @@ private:
     std::vector<int> touched_;
 };
 
-int find_root(std::vector<int>& parent, int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-}
 
 }  // namespace
 

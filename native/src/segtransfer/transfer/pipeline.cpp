@@ -238,9 +238,9 @@ std::vector<int> PreparedSource::Impl::nearest(const Mesh& target, const Progres
     std::vector<int> kept;
     const RigidAlignment alignment =
         nearest_source->align(alignment_body(target, options.proxy, body, kept), progress, report);
-    std::vector<int> labels = nearest_source->transfer(target, alignment, progress, report);
-    relabel_small_pieces_of_input(target, options.proxy, labels, report);
-    return labels;
+    std::vector<int> result = nearest_source->transfer(target, alignment, progress, report);
+    relabel_small_pieces_of_input(target, options.proxy, result, report);
+    return result;
 }
 
 PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& target,
@@ -250,8 +250,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const bool two = options.skeleton_transfer.second_opinion;
     std::optional<TargetBody> own;
     if (!body && two) body = &own.emplace(target, options.proxy);
-    auto distance = [&](const std::vector<int>& triangle_labels) {
-        return share_distance(body->shares(triangle_labels), shares);
+    auto distance = [&](const std::vector<int>& result) {
+        return share_distance(body->shares(result), shares);
     };
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     if (!two) {
@@ -346,13 +346,13 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
                 continue;
             progress.check();
             Report scratch;  // the first candidate's warnings were reported already
-            auto labels = nearest_source->transfer(target, alignments[i], Progress(), scratch);
-            relabel_small_pieces_of_input(target, options.proxy, labels, scratch);
-            const double a = label_agreement(target, labels, skel.triangle_labels);
+            auto candidate = nearest_source->transfer(target, alignments[i], Progress(), scratch);
+            relabel_small_pieces_of_input(target, options.proxy, candidate, scratch);
+            const double a = label_agreement(target, candidate, skel.triangle_labels);
             if (a > best) {
                 best = a;
                 chosen = i;
-                rigid.triangle_labels = std::move(labels);
+                rigid.triangle_labels = std::move(candidate);
             }
         }
         if (chosen == 0) best = first;
