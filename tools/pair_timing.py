@@ -3,7 +3,9 @@
 
 Runs `segtransfer transfer` `--runs` times per variant, the variants interleaved (so load from
 others hits them alike), and prints the median of the report's seconds: preparing the source,
-the target, and their sum (the pair). Each variant is one `--set` value (or "" for the defaults).
+the target, and their sum (the pair). Each variant is one `--set` value (or "" for the defaults);
+`--cli` given more than once times each program with each variant (two builds of the same code,
+say a unity and a file-by-file one).
 
     .venv/bin/python tools/pair_timing.py build/psb/off/2.off build/psb/seg/2/2_0.seg \\
         build/psb/off/6.off --variant skeleton_transfer.second_opinion=true \\
@@ -29,26 +31,30 @@ def main() -> None:
     ap.add_argument("--variant", action="append", default=[], help="one --set value; repeatable")
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--cli", default=str(ROOT / "build/release/bin/segtransfer"))
+    ap.add_argument("--cli", action="append", default=[],
+                    help="the segtransfer program (default build/release/bin/segtransfer); repeatable")
     args = ap.parse_args()
-    variants = args.variant or [""]
-    times: dict[str, list[tuple[float, float]]] = {v: [] for v in variants}
+    clis = args.cli or [str(ROOT / "build/release/bin/segtransfer")]
+    runs = [(cli, v) for cli in clis for v in (args.variant or [""])]
+    times: dict[tuple[str, str], list[tuple[float, float]]] = {run: [] for run in runs}
     with tempfile.TemporaryDirectory() as tmp:
         report = Path(tmp) / "report.json"
         for _ in range(args.runs):
-            for v in variants:
-                cmd = [args.cli, "transfer", args.source, args.labels, args.target, "--out", tmp,
+            for cli, v in runs:
+                cmd = [cli, "transfer", args.source, args.labels, args.target, "--out", tmp,
                        "--jobs", str(args.jobs), "--report", str(report)]
                 if v:
                     cmd += ["--set", v]
                 subprocess.run(cmd, check=True, capture_output=True)
                 r = json.loads(report.read_text())
-                times[v].append((r["seconds"]["prepare_source"], r["targets"][0]["seconds"]["total"]))
-    for v, ts in times.items():
+                times[(cli, v)].append((r["seconds"]["prepare_source"],
+                                        r["targets"][0]["seconds"]["total"]))
+    for (cli, v), ts in times.items():
         prep = statistics.median(t[0] for t in ts)
         target = statistics.median(t[1] for t in ts)
         pair = statistics.median(t[0] + t[1] for t in ts)
-        print(f"{v or 'defaults'}: prepare the source {prep:.3f} s, the target {target:.3f} s, "
+        name = (cli + ": " if len(clis) > 1 else "") + (v or "defaults")
+        print(f"{name}: prepare the source {prep:.3f} s, the target {target:.3f} s, "
               f"the pair {pair:.3f} s (median of {len(ts)})")
 
 
