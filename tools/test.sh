@@ -34,8 +34,11 @@ stage "Sanitizers (build/asan, preset asan: clang, ASan + UBSan, libFuzzer; docs
 # The corpus entries of the skeleton method are left out by default: the auto method's entry runs
 # the same skeleton method on the same input (pipeline.cpp, automatic()), and each takes 15-30 s
 # under the sanitizers.
-sanitized_labels=$([ "${SEGTRANSFER_SANITIZE_ALL:-}" = 1 ] || echo "reliability|mesh")
-sanitized_exclude=$([ "${SEGTRANSFER_SANITIZE_ALL:-}" = 1 ] || echo "^Entries/Corpus[.]GivesItsExpectedOutcome/[^ ]*_skeleton( |$)")
+sanitized_labels="" sanitized_exclude=""
+if [ "${SEGTRANSFER_SANITIZE_ALL:-}" != 1 ]; then
+  sanitized_labels="reliability|mesh"
+  sanitized_exclude="^Entries/Corpus[.]GivesItsExpectedOutcome/[^ ]*_skeleton( |$)"
+fi
 # A build/asan configured by an older set-up with gcc is made again with clang.
 if [ -f build/asan/CMakeCache.txt ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' build/asan/CMakeCache.txt; then
   rm -rf build/asan

@@ -73,7 +73,7 @@ struct SkeletonModel {
 };
 
 SkeletonModel load_skeleton_model(const fs::path& psb, const std::string& category, int id,
-                 const TransferOptions& o, std::map<std::string, int>& names) {
+                                  const TransferOptions& o, std::map<std::string, int>& names) {
     SkeletonModel m;
     m.id = id;
     Report report;

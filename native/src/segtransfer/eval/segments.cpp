@@ -78,8 +78,6 @@ void check_per_triangle(const Mesh& mesh, const std::vector<int>& labels, const 
                          " triangles");
 }
 
-// Union-find (core/union_find.h); union by smaller root keeps the result deterministic.
-
 }  // namespace
 
 std::vector<int> connected_segments(const Mesh& mesh, const MeshEdges& edges,
@@ -95,7 +93,7 @@ std::vector<int> connected_segments(const Mesh& mesh, const MeshEdges& edges,
             if (labels[other] != labels[first]) continue;
             const int ra = find_root(parent, first);
             const int rb = find_root(parent, other);
-            if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+            if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);  // deterministic roots
         }
     }
     // Number the components in the order of their first triangle.

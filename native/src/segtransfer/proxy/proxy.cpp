@@ -55,7 +55,6 @@ void check_options(const ProxyOptions& o) {
                          std::to_string(o.weld_tolerance));
 }
 
-
 // Pieces of a triangle soup: union-find over vertices through triangles. Returns the piece of
 // every triangle (numbered from 0 in order of first appearance) and the piece count.
 std::vector<int> triangle_pieces(int vertex_count, const std::vector<std::array<int, 3>>& tris,

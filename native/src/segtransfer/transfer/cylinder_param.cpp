@@ -34,7 +34,6 @@ double wrap01(double x) {
     return x >= 1.0 ? 0.0 : x;
 }
 
-
 // Half the cotangent of the angle at corner c of triangle (a, b, c) opposite edge a-b.
 double half_cot(const Vec3& a, const Vec3& b, const Vec3& c) {
     const Vec3 e0 = a - c, e1 = b - c;

@@ -70,7 +70,6 @@ private:
     std::vector<int> touched_;
 };
 
-
 }  // namespace
 
 std::vector<int> snap_loop(const Mesh& mesh, const MeshTopology& topo, const std::vector<int>& seeds,
