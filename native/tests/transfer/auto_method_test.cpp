@@ -3,6 +3,7 @@
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/transfer/auto_method.h"
 #include "segtransfer/transfer/pipeline.h"
+#include "segtransfer/transfer/skeleton_method.h"
 
 #include <gtest/gtest.h>
 
@@ -150,40 +151,71 @@ TEST(AutoMethod, APartWithAnImplausibleAreaFallsBackToTheRigidResult) {
 }
 
 TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources) {
-    // The skeleton chain on both vertex numberings: the result is exactly one of the two
-    // single realizations (canonical_order as set, and flipped), the one whose part area shares
-    // are nearer the source's, and the report says which and both distances.
+    // The skeleton chain on both vertex numberings: the result is exactly one of the
+    // realizations (source and target on canonical_order as set, both flipped, and with
+    // cross_realizations the two mixed pairs), the one whose part area shares are nearest the
+    // source's, and the report says which and every distance.
     const PosedPair pair = posed_pair();
     const fixtures::Shape& source_shape = pair.source_shape;
     const Mesh& source = pair.source;
     const Mesh& posed = pair.posed;
-    auto run = [&](bool second_opinion, bool flipped) {
+    auto run = [&](bool second_opinion, bool flipped, bool cross) {
         TransferOptions o;
         o.method = "skeleton";
         o.skeleton_transfer.second_opinion = second_opinion;
+        o.skeleton_transfer.cross_realizations = cross;
         o.analysis.canonical_order = flipped != o.analysis.canonical_order;
         Report report;
         auto results = transfer_labels(source, source_shape.labels, {&posed}, o, Progress(), report);
         EXPECT_TRUE(results[0].ok) << results[0].error;
         return results[0];
     };
-    const TargetResult first = run(false, false), second = run(false, true), both = run(true, false);
-    ASSERT_TRUE(first.ok && second.ok && both.ok);
+    const TargetResult first = run(false, false, false), second = run(false, true, false);
+    const TargetResult both = run(true, false, false), four = run(true, false, true);
+    ASSERT_TRUE(first.ok && second.ok && both.ok && four.ok);
     EXPECT_FALSE(first.report.data().contains("skeleton_second_opinion"));
-    const auto& d = both.report.data().at("skeleton_second_opinion");
-    const std::vector<double> distance = d.at("share_distance");
-    ASSERT_EQ(distance.size(), 2u);
+    const auto source_shares =
+        part_area_shares(source, triangle_labels_from_polygons(source, source_shape.labels.ids));
     auto distance_of = [&](const std::vector<int>& labels) {
-        const auto tri = triangle_labels_from_polygons(posed, labels);
-        return share_distance(part_area_shares(posed, tri),
-                              part_area_shares(source, triangle_labels_from_polygons(
-                                                           source, source_shape.labels.ids)));
+        return share_distance(part_area_shares(posed, triangle_labels_from_polygons(posed, labels)),
+                              source_shares);
     };
-    EXPECT_NEAR(distance[0], distance_of(first.labels), 1e-9);
-    EXPECT_NEAR(distance[1], distance_of(second.labels), 1e-9);
-    const bool chose_second = distance[1] < distance[0];
-    EXPECT_EQ(d.at("chosen"), chose_second ? "second" : "first");
-    EXPECT_EQ(both.labels, chose_second ? second.labels : first.labels);
-    // The stages' times count both realizations.
-    EXPECT_GT(both.report.seconds("transfer"), first.report.seconds("transfer") * 0.5);
+    // The mixed realizations, by hand: the source analysed on one numbering, the target on the
+    // other.
+    TransferOptions defaults;
+    auto mixed = [&](bool source_flipped) {
+        auto analysis = [&](const Mesh& m, bool flipped) {
+            AnalysisOptions a = defaults.analysis;
+            a.canonical_order = flipped != a.canonical_order;
+            Report r;
+            return analyse_mesh(m, a, defaults.skeleton, Progress(), r);
+        };
+        const AnalysedMesh s = analysis(source, source_flipped), t = analysis(posed, !source_flipped);
+        const auto tri = triangle_labels_from_polygons(source, source_shape.labels.ids);
+        Report r;
+        return polygon_labels_from_triangles(
+            posed, transfer_by_skeleton(source, s, tri, majority_node_labels(s.skeleton, source, tri),
+                                        posed, t, defaults.correspond, defaults.skeleton_transfer,
+                                        Progress(), r));
+    };
+    const std::vector<std::vector<int>> realizations = {first.labels, second.labels, mixed(false),
+                                                        mixed(true)};
+    const std::vector<std::string> names = {"first", "second", "first source, second target",
+                                            "second source, first target"};
+    for (const TargetResult* r : {&both, &four}) {
+        const auto& d = r->report.data().at("skeleton_second_opinion");
+        const std::vector<double> distance = d.at("share_distance");
+        const size_t n = r == &both ? 2 : 4;
+        ASSERT_EQ(distance.size(), n);
+        EXPECT_EQ(d.at("realizations").size(), n);
+        size_t best = 0;
+        for (size_t i = 0; i < n; ++i) {
+            EXPECT_NEAR(distance[i], distance_of(realizations[i]), 1e-9) << names[i];
+            if (distance[i] < distance[best]) best = i;
+        }
+        EXPECT_EQ(d.at("chosen"), names[best]);
+        EXPECT_EQ(r->labels, realizations[best]);
+        // The stages' times count every realization.
+        EXPECT_GT(r->report.seconds("transfer"), first.report.seconds("transfer") * 0.5 * n / 2);
+    }
 }

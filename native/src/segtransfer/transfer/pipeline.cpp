@@ -225,8 +225,10 @@ struct PreparedSource::Impl {
     // result whose part areas are nearer the source's.
     SkeletonRun skeleton(const Mesh& target, const TargetBody* body, const Progress& progress,
                          Report& report) const;
-    // One realization of the chain on a proxied target; `second`: on the other vertex numbering.
-    std::vector<int> skeleton_on(const ProxiedMesh& target, bool second, const Progress& progress,
+    // The correspondence and labels of one realization: the source analysed on its first or
+    // second vertex numbering, the target as analysed (of target.working()).
+    std::vector<int> transfer_on(const ProxiedMesh& target, bool second_source,
+                                 const AnalysedMesh& target_analysis, const Progress& progress,
                                  Report& report) const;
     std::vector<int> automatic(const Mesh& target, const Progress& progress, TargetResult& result) const;
 };
@@ -255,55 +257,100 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     };
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     if (!two) {
-        SkeletonRun run{skeleton_on(t, false, progress, report)};
+        const AnalysedMesh analysis =
+            analyse_mesh(t.working(), analysis_options(false), options.skeleton, progress, report);
+        SkeletonRun run{transfer_on(t, false, analysis, progress, report)};
         if (body) run.share_distance = distance(run.labels);
         return run;
     }
-    // The two realizations in parallel, each with its own report; the progress is their mean.
+    // The target analysed on both numberings at once, each with its own report (the analysis
+    // is most of the time: the first 90 % of the progress).
+    struct Analysis {
+        AnalysedMesh mesh;
+        Report report;
+        std::exception_ptr error;
+    } analyses[2];
+    const Progress analysing = sub_progress(progress, 0.0, 0.9);
+    MeanProgress analysis_progress(analysing, 2);
+    auto analyse = [&](int k) {
+        try {
+            analyses[k].mesh = analyse_mesh(t.working(), analysis_options(k == 1), options.skeleton,
+                                            analysis_progress.part(k), analyses[k].report);
+        } catch (...) {
+            analyses[k].error = std::current_exception();
+        }
+    };
+    tbb::parallel_invoke([&] { analyse(0); }, [&] { analyse(1); });
+    // The realizations: (source numbering, target numbering) = (first, first), (second,
+    // second) and, with cross_realizations, the two mixed pairs, which cost a correspondence
+    // and a labelling each but no analysis.
     struct Realization {
+        int source = 0, target = 0;
+        const char* name = "";
         SkeletonRun run;
         Report report;
         std::exception_ptr error;
-    } runs[2];
-    MeanProgress mean(progress, 2);
-    auto realize = [&](int k) {
-        try {
-            runs[k].run.labels = skeleton_on(t, k == 1, mean.part(k), runs[k].report);
-            runs[k].run.share_distance = distance(runs[k].run.labels);
-        } catch (...) {
-            runs[k].error = std::current_exception();
-        }
     };
-    tbb::parallel_invoke([&] { realize(0); }, [&] { realize(1); });
-    std::string errors[2];
-    for (int i = 0; i < 2; ++i)
+    std::vector<Realization> runs(2);
+    runs[0].name = "first";
+    runs[1].source = runs[1].target = 1, runs[1].name = "second";
+    if (options.skeleton_transfer.cross_realizations) {
+        runs.resize(4);
+        runs[2].target = 1, runs[2].name = "first source, second target";
+        runs[3].source = 1, runs[3].name = "second source, first target";
+    }
+    const Progress labelling = sub_progress(progress, 0.9, 1.0);
+    MeanProgress label_progress(labelling, static_cast<int>(runs.size()));
+    tbb::parallel_for(0, static_cast<int>(runs.size()), [&](int k) {
+        Realization& r = runs[k];
+        if (analyses[r.target].error) {
+            r.error = analyses[r.target].error;
+            return;
+        }
+        try {
+            r.run.labels = transfer_on(t, r.source == 1, analyses[r.target].mesh,
+                                       label_progress.part(k), r.report);
+            r.run.share_distance = distance(r.run.labels);
+        } catch (...) {
+            r.error = std::current_exception();
+        }
+    });
+    std::vector<std::string> errors(runs.size());
+    for (size_t i = 0; i < runs.size(); ++i)
         if (runs[i].error) errors[i] = error_text(runs[i].error);  // rethrows a cancellation
-    if (runs[0].error && runs[1].error) std::rethrow_exception(runs[0].error);
-    const int k =
-        runs[1].error || (!runs[0].error && runs[0].run.share_distance <= runs[1].run.share_distance)
-            ? 0 : 1;
-    report.merge(runs[k].report);
-    report.merge_seconds(runs[1 - k].report);
-    nlohmann::json distances = nlohmann::json::array();
-    for (const Realization& r : runs)
-        distances.push_back(r.error ? nlohmann::json() : nlohmann::json(r.run.share_distance));
+    int k = -1;  // the first of the nearest part areas
+    for (size_t i = 0; i < runs.size(); ++i)
+        if (!runs[i].error && (k < 0 || runs[i].run.share_distance < runs[k].run.share_distance))
+            k = static_cast<int>(i);
+    if (k < 0) std::rethrow_exception(runs[0].error);
+    const Realization& chosen = runs[k];
+    report.merge(analyses[chosen.target].report);
+    report.merge_seconds(analyses[1 - chosen.target].report);
+    report.merge(chosen.report);
+    nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array();
+    for (size_t i = 0; i < runs.size(); ++i) {
+        if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
+        distances.push_back(runs[i].error ? nlohmann::json() : nlohmann::json(runs[i].run.share_distance));
+        names.push_back(runs[i].name);
+        if (runs[i].error)
+            report.warn("skeleton_realization_failed",
+                        std::string("the skeleton chain's realization '") + runs[i].name +
+                            "' (source and target vertex numbering) failed (" + errors[i] +
+                            "); another decided",
+                        "target");
+    }
     report.data()["skeleton_second_opinion"] = {
-        {"chosen", k == 0 ? "first" : "second"}, {"share_distance", distances}};
-    if (runs[1 - k].error)
-        report.warn("skeleton_realization_failed",
-                    std::string("the skeleton chain on the ") + (k == 0 ? "second" : "first") +
-                        " vertex numbering failed (" + errors[1 - k] + "); the other decided",
-                    "target");
+        {"chosen", chosen.name}, {"realizations", names}, {"share_distance", distances}};
     return std::move(runs[k].run);
 }
 
-std::vector<int> PreparedSource::Impl::skeleton_on(const ProxiedMesh& t, bool second,
+std::vector<int> PreparedSource::Impl::transfer_on(const ProxiedMesh& t, bool second_source,
+                                                   const AnalysedMesh& target_analysis,
                                                    const Progress& progress, Report& report) const {
-    const AnalysedMesh target_analysis =
-        analyse_mesh(t.working(), analysis_options(second), options.skeleton, progress, report);
-    return input_labels(t, transfer_by_skeleton(proxied.working(), second ? analysed_second : analysed,
+    return input_labels(t, transfer_by_skeleton(proxied.working(),
+                                                second_source ? analysed_second : analysed,
                                                 working_labels,
-                                                second ? node_labels_second : node_labels,
+                                                second_source ? node_labels_second : node_labels,
                                                 t.working(), target_analysis, options.correspond,
                                                 options.skeleton_transfer, progress, report));
 }
