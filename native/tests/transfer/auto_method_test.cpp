@@ -215,6 +215,16 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources
         }
         EXPECT_EQ(d.at("chosen"), names[best]);
         EXPECT_EQ(r->labels, realizations[best]);
+        // How much of the area each realization labels as the kept one does.
+        const std::vector<double> agreement = d.at("agreement");
+        ASSERT_EQ(agreement.size(), n);
+        for (size_t i = 0; i < n; ++i)
+            EXPECT_NEAR(agreement[i],
+                        label_agreement(posed, triangle_labels_from_polygons(posed, realizations[best]),
+                                        triangle_labels_from_polygons(posed, realizations[i])),
+                        1e-9)
+                << names[i];
+        EXPECT_DOUBLE_EQ(agreement[best], 1.0);
         // The stages' times count every realization.
         EXPECT_GT(r->report.seconds("transfer"), first.report.seconds("transfer") * 0.5 * n / 2);
     }

@@ -327,10 +327,14 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     report.merge(analyses[chosen.target].report);
     report.merge_seconds(analyses[1 - chosen.target].report);
     report.merge(chosen.report);
-    nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array();
+    nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
+                   agreements = nlohmann::json::array();
     for (size_t i = 0; i < runs.size(); ++i) {
         if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
         distances.push_back(runs[i].error ? nlohmann::json() : nlohmann::json(runs[i].run.share_distance));
+        agreements.push_back(runs[i].error ? nlohmann::json()
+                                           : nlohmann::json(label_agreement(target, chosen.run.labels,
+                                                                            runs[i].run.labels)));
         names.push_back(runs[i].name);
         if (runs[i].error)
             report.warn("skeleton_realization_failed",
@@ -340,7 +344,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                         "target");
     }
     report.data()["skeleton_second_opinion"] = {
-        {"chosen", chosen.name}, {"realizations", names}, {"share_distance", distances}};
+        {"chosen", chosen.name}, {"realizations", names}, {"share_distance", distances},
+        {"agreement", agreements}};
     return std::move(runs[k].run);
 }
 
