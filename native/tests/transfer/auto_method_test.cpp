@@ -174,8 +174,8 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources
     const TargetResult both = run(true, false, false), four = run(true, false, true);
     ASSERT_TRUE(first.ok && second.ok && both.ok && four.ok);
     EXPECT_FALSE(first.report.data().contains("skeleton_second_opinion"));
-    const auto source_shares =
-        part_area_shares(source, triangle_labels_from_polygons(source, source_shape.labels.ids));
+    const auto source_triangle_labels = triangle_labels_from_polygons(source, source_shape.labels.ids);
+    const auto source_shares = part_area_shares(source, source_triangle_labels);
     auto distance_of = [&](const std::vector<int>& labels) {
         return share_distance(part_area_shares(posed, triangle_labels_from_polygons(posed, labels)),
                               source_shares);
@@ -191,7 +191,7 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources
             return analyse_mesh(m, a, defaults.skeleton, Progress(), r);
         };
         const AnalysedMesh s = analysis(source, source_flipped), t = analysis(posed, !source_flipped);
-        const auto tri = triangle_labels_from_polygons(source, source_shape.labels.ids);
+        const auto& tri = source_triangle_labels;
         Report r;
         return polygon_labels_from_triangles(
             posed, transfer_by_skeleton(source, s, tri, majority_node_labels(s.skeleton, source, tri),

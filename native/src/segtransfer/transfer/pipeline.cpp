@@ -284,31 +284,34 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     // The realizations: (source numbering, target numbering) = (first, first), (second,
     // second) and, with cross_realizations, the two mixed pairs, which cost a correspondence
     // and a labelling each but no analysis.
+    struct Pairing {
+        int source, target;  // 0: the first numbering, 1: the second
+        const char* name;
+    };
+    static constexpr Pairing kPairings[] = {{0, 0, "first"},
+                                            {1, 1, "second"},
+                                            {0, 1, "first source, second target"},
+                                            {1, 0, "second source, first target"}};
     struct Realization {
-        int source = 0, target = 0;
-        const char* name = "";
+        Pairing pairing;
         SkeletonRun run;
         Report report;
         std::exception_ptr error;
     };
-    std::vector<Realization> runs(2);
-    runs[0].name = "first";
-    runs[1].source = runs[1].target = 1, runs[1].name = "second";
-    if (options.skeleton_transfer.cross_realizations) {
-        runs.resize(4);
-        runs[2].target = 1, runs[2].name = "first source, second target";
-        runs[3].source = 1, runs[3].name = "second source, first target";
-    }
+    std::vector<Realization> runs;
+    for (int i = 0; i < (options.skeleton_transfer.cross_realizations ? 4 : 2); ++i)
+        runs.push_back({kPairings[i], {}, {}, nullptr});
     const Progress labelling = sub_progress(progress, 0.9, 1.0);
     MeanProgress label_progress(labelling, static_cast<int>(runs.size()));
     tbb::parallel_for(0, static_cast<int>(runs.size()), [&](int k) {
         Realization& r = runs[k];
-        if (analyses[r.target].error) {
-            r.error = analyses[r.target].error;
+        const Analysis& analysis = analyses[r.pairing.target];
+        if (analysis.error) {
+            r.error = analysis.error;
             return;
         }
         try {
-            r.run.labels = transfer_on(t, r.source == 1, analyses[r.target].mesh,
+            r.run.labels = transfer_on(t, r.pairing.source == 1, analysis.mesh,
                                        label_progress.part(k), r.report);
             r.run.share_distance = distance(r.run.labels);
         } catch (...) {
@@ -324,8 +327,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             k = static_cast<int>(i);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
-    report.merge(analyses[chosen.target].report);
-    report.merge_seconds(analyses[1 - chosen.target].report);
+    report.merge(analyses[chosen.pairing.target].report);
+    report.merge_seconds(analyses[1 - chosen.pairing.target].report);
     report.merge(chosen.report);
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
                    agreements = nlohmann::json::array();
@@ -333,18 +336,20 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
         distances.push_back(runs[i].error ? nlohmann::json() : nlohmann::json(runs[i].run.share_distance));
         agreements.push_back(runs[i].error ? nlohmann::json()
-                                           : nlohmann::json(label_agreement(target, chosen.run.labels,
-                                                                            runs[i].run.labels)));
-        names.push_back(runs[i].name);
+                             : static_cast<int>(i) == k
+                                 ? nlohmann::json(1.0)  // the kept one itself
+                                 : nlohmann::json(label_agreement(target, chosen.run.labels,
+                                                                  runs[i].run.labels)));
+        names.push_back(runs[i].pairing.name);
         if (runs[i].error)
             report.warn("skeleton_realization_failed",
-                        std::string("the skeleton chain's realization '") + runs[i].name +
+                        std::string("the skeleton chain's realization '") + runs[i].pairing.name +
                             "' (source and target vertex numbering) failed (" + errors[i] +
                             "); another decided",
                         "target");
     }
     report.data()["skeleton_second_opinion"] = {
-        {"chosen", chosen.name}, {"realizations", names}, {"share_distance", distances},
+        {"chosen", chosen.pairing.name}, {"realizations", names}, {"share_distance", distances},
         {"agreement", agreements}};
     return std::move(runs[k].run);
 }
