@@ -36,7 +36,8 @@ def load(path):
                      - p["data"].get("auto_guided", {}).get("agreement_unguided", 0.0)),
             "chamfer": a["nearest"]["chamfer"], "near_share": a["nearest"]["share_distance"],
             "skel_ok": s["ok"], "matched": s.get("matched_share", 0.0),
-            "skel_share": s.get("share_distance", 1.0)})
+            # the plausibility test's: the nearest realization's part areas (auto_method.h)
+            "skel_share": s.get("least_share_distance", s.get("share_distance", 1.0))})
     return rows
 
 

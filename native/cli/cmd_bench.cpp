@@ -42,6 +42,7 @@ struct BenchArgs {
     int limit = 0;
     std::string defect;          // defect kind applied to the targets (empty: none)
     bool defect_source = false;  // apply it to the source too
+    std::string defect_out;      // write the defective meshes here (empty: not)
     OptionArgs options;
 };
 
@@ -151,9 +152,15 @@ int run_bench(const BenchArgs& args) {
             // The ground truth carries over by construction; the humans' segmentations do not
             // (the Chen et al. metrics are left out).
             tbb::parallel_for(size_t(args.defect_source ? 0 : 1), models.size(), [&](size_t i) {
+                const std::string stem =
+                    args.defect_out.empty()
+                        ? std::string()
+                        : (fs::path(args.defect_out) /
+                           (category + "_" + std::to_string(models[i].id) + "_" + args.defect))
+                              .string();
                 LabelledMesh d = apply_defect(models[i].mesh, models[i].labels, args.defect,
                                               1000u + static_cast<unsigned>(models[i].id),
-                                              options.intake);
+                                              options.intake, stem);
                 models[i].mesh = std::move(d.mesh);
                 models[i].labels = std::move(d.labels);
                 models[i].humans.clear();
@@ -306,6 +313,10 @@ void add_bench_command(CLI::App& app) {
         });
     cmd->add_flag("--defect-source", args->defect_source,
                   "Apply the --defect to the source too");
+    cmd->add_option("--defect-out", args->defect_out,
+                    "Also write each defective mesh here as CATEGORY_ID_DEFECT.obj with its "
+                    "ground truth (.seg, one 0-based label per polygon), to look at")
+        ->check(CLI::ExistingDirectory);
     args->options.add_to(*cmd);
     cmd->callback([args] {
         const int code = run_bench(*args);

@@ -26,7 +26,9 @@ bool is_defect_name(const std::string& name);
 //! labelled per polygon by `labels`; the result is read back through intake with `intake`
 //! (non-manifold edges allowed: the defect makes them on purpose). `seed` picks the random
 //! choices (eye places, seam planes, fin edges).
+//! With `write_stem` non-empty, the defective polygons are also written as write_stem + ".obj"
+//! with their ground truth in write_stem + ".seg", to look at.
 LabelledMesh apply_defect(const Mesh& mesh, const Labels& labels, const std::string& kind,
-                          unsigned seed, IntakeOptions intake);
+                          unsigned seed, IntakeOptions intake, const std::string& write_stem = {});
 
 }  // namespace segtransfer::cli

@@ -64,3 +64,38 @@ def test_renderer_refuses_bad_arguments(mesh_file, tmp_path):
     run = subprocess.run([sys.executable, str(RENDER), "only_one_argument.json"],
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 2 and "render_skeleton.py" in run.stderr
+
+
+LABELS = ROOT / "tools" / "render_labels.py"
+
+
+def test_label_pictures_colour_each_part_and_share_names(mesh_file, tmp_path):
+    """tools/render_labels.py: a panel per mesh; a .seg takes the names of a _labels.txt given
+    before it (or the first one), so the same part has the same colour in every panel."""
+    import segtransfer
+
+    mesh = segtransfer.read_mesh(str(mesh_file))
+    n = mesh.polygon_count
+    centroid_z = np.asarray(mesh.positions)[np.asarray(mesh.triangles)].mean(axis=1)[:, 2]
+    polygon_z = np.zeros(n)
+    polygon_z[np.asarray(mesh.triangle_polygon)] = centroid_z
+    labels = (polygon_z > np.median(polygon_z)).astype(np.int32)
+    named = tmp_path / "blob_labels.txt"
+    segtransfer.write_labels(str(named), labels, ["bottom", "top"])
+    seg = tmp_path / "blob.seg"
+    seg.write_text("\n".join(str(v) for v in labels) + "\n")
+    png = tmp_path / "labels.png"
+    run = subprocess.run([sys.executable, str(LABELS), str(png), f"{mesh_file}:{named}:named",
+                          f"{mesh_file}:{seg}:numbered"], capture_output=True, text=True,
+                         timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert png.is_file() and inked(png) > 1000
+    sys.path.insert(0, str(LABELS.parent))
+    import render_labels
+
+    a, b = ["head", "body"], ["arm"]
+    assert render_labels.panel_names([[], a, [], b, []]) == [a, a, a, b, b]
+    assert render_labels.panel_names([[], []]) == [[], []]
+    bad = subprocess.run([sys.executable, str(LABELS), str(png), "no_labels_given.off"],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "MESH:LABELS" in bad.stderr

@@ -4,6 +4,7 @@
 #include "segtransfer/transfer/auto_method.h"
 #include "segtransfer/transfer/pipeline.h"
 #include "segtransfer/transfer/skeleton_method.h"
+#include "segtransfer/transfer/thickness.h"
 
 #include <gtest/gtest.h>
 
@@ -101,6 +102,19 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     c = choose_auto(candidate(0.3, loose), candidate(plausible_share, -1, 1.0), o);
     EXPECT_EQ(c.method, "skeleton");
     EXPECT_NE(c.reason.find("loose"), std::string::npos) << c.reason;
+
+    // With several realizations the nearest one's part areas judge whether the chain can be
+    // trusted here (the kept one was chosen by areas and thicknesses together).
+    AutoCandidate realizations = candidate(o.max_share_distance + 0.01, -1, 1.0);
+    realizations.least_share_distance = plausible_share;
+    c = choose_auto(candidate(0.3, loose), realizations, o);
+    EXPECT_EQ(c.method, "skeleton");
+    EXPECT_NE(c.reason.find("nearest realization"), std::string::npos) << c.reason;
+    realizations.least_share_distance = o.max_share_distance + 0.02;
+    realizations.share_distance = plausible_share;  // (cannot be below the least; the least rules)
+    c = choose_auto(candidate(0.3, loose), realizations, o);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("nearest realization"), std::string::npos) << c.reason;
 }
 
 // End to end: both methods run, the choice is reported, the labels are the chosen method's.
@@ -124,6 +138,19 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
         ASSERT_EQ(r.alternatives.count("nearest"), 1u);
         ASSERT_EQ(r.alternatives.count(method), 1u);
         EXPECT_EQ(r.labels, r.alternatives.at(method));
+        // Every realization of the skeleton chain, to score on a benchmark; the kept one is among
+        // them (the skeleton result is it, unless a part fell back to the rigid labels).
+        const auto& second = r.report.data().at("skeleton_second_opinion");
+        ASSERT_EQ(second.at("realizations").size(), 4u);
+        for (const auto& name : second.at("realizations")) {
+            const auto it = r.alternatives.find("skeleton realization: " + name.get<std::string>());
+            ASSERT_NE(it, r.alternatives.end()) << name;
+            EXPECT_EQ(it->second.size(), r.labels.size());
+        }
+        if (!r.report.data().at("auto").contains("parts"))
+            EXPECT_EQ(r.alternatives.at("skeleton"),
+                      r.alternatives.at("skeleton realization: " +
+                                        second.at("chosen").get<std::string>()));
     }
     // Onto itself the alignment is exact: nearest decides and returns the source's labels.
     EXPECT_EQ(results[0].report.data().at("auto").at("method"), "nearest");
@@ -150,20 +177,22 @@ TEST(AutoMethod, APartWithAnImplausibleAreaFallsBackToTheRigidResult) {
     EXPECT_EQ(parts.at("2").at("method"), "skeleton");
 }
 
-TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources) {
+TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNearestTheSources) {
     // The skeleton chain on both vertex numberings: the result is exactly one of the
     // realizations (source and target on canonical_order as set, both flipped, and with
-    // cross_realizations the two mixed pairs), the one whose part area shares are nearest the
-    // source's, and the report says which and every distance.
+    // cross_realizations the two mixed pairs), the one whose part area shares plus
+    // thickness_weight x part thicknesses are nearest the source's, and the report says which
+    // and every distance.
     const PosedPair pair = posed_pair();
     const fixtures::Shape& source_shape = pair.source_shape;
     const Mesh& source = pair.source;
     const Mesh& posed = pair.posed;
-    auto run = [&](bool second_opinion, bool flipped, bool cross) {
+    auto run = [&](bool second_opinion, bool flipped, bool cross, double thickness_weight = 1.0) {
         TransferOptions o;
         o.method = "skeleton";
         o.skeleton_transfer.second_opinion = second_opinion;
         o.skeleton_transfer.cross_realizations = cross;
+        o.skeleton_transfer.thickness_weight = thickness_weight;
         o.analysis.canonical_order = flipped != o.analysis.canonical_order;
         Report report;
         auto results = transfer_labels(source, source_shape.labels, {&posed}, o, Progress(), report);
@@ -172,13 +201,22 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources
     };
     const TargetResult first = run(false, false, false), second = run(false, true, false);
     const TargetResult both = run(true, false, false), four = run(true, false, true);
-    ASSERT_TRUE(first.ok && second.ok && both.ok && four.ok);
+    const TargetResult areas = run(true, false, true, 0.0), thick = run(true, false, true, 10.0);
+    ASSERT_TRUE(first.ok && second.ok && both.ok && four.ok && areas.ok && thick.ok);
     EXPECT_FALSE(first.report.data().contains("skeleton_second_opinion"));
     const auto source_triangle_labels = triangle_labels_from_polygons(source, source_shape.labels.ids);
     const auto source_shares = part_area_shares(source, source_triangle_labels);
     auto distance_of = [&](const std::vector<int>& labels) {
         return share_distance(part_area_shares(posed, triangle_labels_from_polygons(posed, labels)),
                               source_shares);
+    };
+    const auto source_thickness =
+        part_thickness_profile(source, triangle_thickness(source), source_triangle_labels);
+    const auto posed_thickness = triangle_thickness(posed);
+    auto thickness_of = [&](const std::vector<int>& labels) {
+        return thickness_distance(
+            source_thickness, source_shares,
+            part_thickness_profile(posed, posed_thickness, triangle_labels_from_polygons(posed, labels)));
     };
     // The mixed realizations, by hand: the source analysed on one numbering, the target on the
     // other.
@@ -202,16 +240,19 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources
                                                         mixed(true)};
     const std::vector<std::string> names = {"first", "second", "first source, second target",
                                             "second source, first target"};
-    for (const TargetResult* r : {&both, &four}) {
+    for (const TargetResult* r : {&both, &four, &areas, &thick}) {
         const auto& d = r->report.data().at("skeleton_second_opinion");
-        const std::vector<double> distance = d.at("share_distance");
+        const std::vector<double> distance = d.at("share_distance"), thickness = d.at("thickness_distance");
         const size_t n = r == &both ? 2 : 4;
+        const double weight = r == &areas ? 0.0 : r == &thick ? 10.0 : 1.0;
         ASSERT_EQ(distance.size(), n);
+        ASSERT_EQ(thickness.size(), n);
         EXPECT_EQ(d.at("realizations").size(), n);
         size_t best = 0;
         for (size_t i = 0; i < n; ++i) {
             EXPECT_NEAR(distance[i], distance_of(realizations[i]), 1e-9) << names[i];
-            if (distance[i] < distance[best]) best = i;
+            EXPECT_NEAR(thickness[i], thickness_of(realizations[i]), 1e-9) << names[i];
+            if (distance[i] + weight * thickness[i] < distance[best] + weight * thickness[best]) best = i;
         }
         EXPECT_EQ(d.at("chosen"), names[best]);
         EXPECT_EQ(r->labels, realizations[best]);
@@ -227,5 +268,19 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAreNearerTheSources
         EXPECT_DOUBLE_EQ(agreement[best], 1.0);
         // The stages' times count every realization.
         EXPECT_GT(r->report.seconds("transfer"), first.report.seconds("transfer") * 0.5 * n / 2);
+        // `auto` would also score each realization: skeleton did not keep them as alternatives.
+        EXPECT_TRUE(r->alternatives.empty());
     }
+}
+
+TEST(SkeletonSecondOpinion, TheThicknessWeightDecidesBetweenAreasAndThicknesses) {
+    const std::vector<RealizationScore> scores = {
+        {true, 0.10, 0.50}, {true, 0.20, 0.10}, {false, 0.0, 0.0}, {true, 0.10, 0.50}};
+    EXPECT_EQ(choose_realization(scores, 0.0), 0);  // areas only; the first of equals
+    EXPECT_EQ(choose_realization(scores, 1.0), 1);  // 0.30 against 0.60
+    EXPECT_EQ(choose_realization(scores, 0.2), 0);  // 0.20 against 0.22
+    EXPECT_EQ(choose_realization({{true, 0.3, 0.0}, {true, 0.3, 0.1}}, 0.0), 0);
+    EXPECT_EQ(choose_realization({{false, 0.0, 0.0}, {true, 0.9, 0.9}}, 1.0), 1);  // failed ones never
+    EXPECT_EQ(choose_realization({{false, 0.0, 0.0}}, 1.0), -1);
+    EXPECT_EQ(choose_realization({}, 1.0), -1);
 }

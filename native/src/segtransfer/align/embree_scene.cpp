@@ -2,6 +2,7 @@
 
 #include "segtransfer/core/errors.h"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 
@@ -40,6 +41,30 @@ EmbreeScene::EmbreeScene(const std::vector<Vec3>& positions,
     if (error != RTC_ERROR_NONE)
         throw Error(std::string("Embree failed to ") + what + " (error " +
                     std::to_string(static_cast<int>(error)) + ")");
+}
+
+EmbreeScene::RayHit EmbreeScene::intersect(const Vec3& origin, const Vec3& direction,
+                                            double t_near, double t_far) const {
+    const Vec3 o = origin - origin_;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rh;
+    rh.ray.org_x = static_cast<float>(o.x());
+    rh.ray.org_y = static_cast<float>(o.y());
+    rh.ray.org_z = static_cast<float>(o.z());
+    rh.ray.dir_x = static_cast<float>(direction.x());
+    rh.ray.dir_y = static_cast<float>(direction.y());
+    rh.ray.dir_z = static_cast<float>(direction.z());
+    rh.ray.tnear = static_cast<float>(t_near);
+    rh.ray.tfar = static_cast<float>(std::min(t_far, 1e30));
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.flags = 0;
+    rh.ray.time = 0.0f;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return {};
+    return {static_cast<int>(rh.hit.primID), static_cast<double>(rh.ray.tfar)};
 }
 
 EmbreeScene::~EmbreeScene() {

@@ -24,6 +24,14 @@ public:
     EmbreeScene& operator=(const EmbreeScene&) = delete;
 
     RTCScene scene() const { return scene_; }
+
+    //! The first triangle along origin + t * direction (a unit vector) for t in (t_near, t_far]:
+    //! its primitive id (-1: none) and t.
+    struct RayHit {
+        int primitive = -1;
+        double distance = 0.0;
+    };
+    RayHit intersect(const Vec3& origin, const Vec3& direction, double t_near, double t_far) const;
     const Vec3& origin() const { return origin_; }
     double diagonal() const { return diagonal_; }  //!< of the positions' bounding box
 

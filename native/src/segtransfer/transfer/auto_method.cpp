@@ -31,6 +31,17 @@ double share_distance(const AreaShares& a, const AreaShares& b) {
     return 0.5 * d;
 }
 
+int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight) {
+    int k = -1;
+    double best = 0;
+    for (size_t i = 0; i < scores.size(); ++i) {
+        if (!scores[i].ok) continue;
+        const double s = scores[i].share_distance + thickness_weight * scores[i].thickness_distance;
+        if (k < 0 || s < best) k = static_cast<int>(i), best = s;
+    }
+    return k;
+}
+
 double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b) {
     const auto areas = triangle_areas(mesh);
     double same = 0, total = 0;
@@ -60,18 +71,21 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                                number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
                                number(100 * options.min_matched_share) + "%)"};
     const bool loose = !(nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer);
-    if (skeleton.share_distance > options.max_share_distance) {
+    // The part areas of the nearest realization: whether the chain can give plausible parts here.
+    const bool several = skeleton.least_share_distance >= 0;
+    const double areas = several ? skeleton.least_share_distance : skeleton.share_distance;
+    const std::string nearest_realization = several ? " in its nearest realization" : "";
+    const std::string areas_text = number(areas) + nearest_realization;
+    if (areas > options.max_share_distance) {
         if (loose && skeleton.agreement >= 0 && skeleton.agreement < options.disagreement_override)
             return {"skeleton", "the rigid and skeleton results agree on only " +
                                     number(100 * skeleton.agreement) +
                                     "% of the area and the rigid alignment is loose (chamfer " +
                                     number(nearest.chamfer) +
                                     "): the skeleton result is kept although its part areas differ "
-                                    "from the source's by " +
-                                    number(skeleton.share_distance)};
+                                    "from the source's by " + areas_text};
         return {"nearest", "the skeleton result's part areas differ from the source's by " +
-                               number(skeleton.share_distance) + " (> " +
-                               number(options.max_share_distance) + ")"};
+                               areas_text + " (> " + number(options.max_share_distance) + ")"};
     }
     if (!loose)
         return {"nearest", "the rigid alignment fits closely (chamfer " + number(nearest.chamfer) +
@@ -80,7 +94,7 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                             number(options.trust_chamfer) +
                             ") and the skeleton result is plausible (" +
                             number(100 * skeleton.matched_share) + "% of nodes matched, part areas " +
-                            number(skeleton.share_distance) + " from the source's)"};
+                            number(areas) + " from the source's" + nearest_realization + ")"};
 }
 
 nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_shares,

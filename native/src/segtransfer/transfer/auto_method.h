@@ -39,6 +39,18 @@ AreaShares part_area_shares(const Mesh& mesh, const std::vector<int>& triangle_l
 //! Total variation distance between two share maps (0 = same areas, 1 = disjoint).
 double share_distance(const AreaShares& a, const AreaShares& b);
 
+//! How one realization of the skeleton chain (pipeline.cpp: one pair of vertex numberings)
+//! compares with the source.
+struct RealizationScore {
+    bool ok = false;                  //!< false: it failed and is not considered
+    double share_distance = 1.0;      //!< part areas against the source's
+    double thickness_distance = 0.0;  //!< part thicknesses against the source's (thickness.h)
+};
+
+//! The realization to keep: the first of the least share_distance + thickness_weight x
+//! thickness_distance among those that ran; -1 when none did.
+int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight);
+
 //! Area-weighted share of the triangles where two labellings of one mesh agree.
 double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b);
 
@@ -48,6 +60,8 @@ struct AutoCandidate {
     std::string error;                 //!< why it failed, when !ok
     std::vector<int> triangle_labels;
     double share_distance = 1.0;       //!< part areas against the source's
+    double thickness_distance = 0.0;   //!< part thicknesses against the source's (thickness.h)
+    double least_share_distance = -1.0;  //!< skeleton only: the least share distance over the chain's realizations, which the plausibility test uses (the kept one is chosen by areas and thicknesses); -1: share_distance
     double chamfer = -1.0;             //!< nearest only: alignment chamfer
     double matched_share = -1.0;       //!< skeleton only: directly matched share of target nodes
     double agreement = -1.0;           //!< skeleton only: area share where it agrees with the rigid result (-1 = unknown)

@@ -6,7 +6,6 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <cmath>
@@ -54,27 +53,10 @@ Vec3 any_unit_orthogonal(const Vec3& x) {
 
 RayMesh::Hit cast_once(const RayMesh::Impl& m, const Vec3& origin, const Vec3& d, double max_distance) {
     RayMesh::Hit hit;
-    const Vec3 o = origin - m.embree->origin();
-    RTCIntersectContext context;
-    rtcInitIntersectContext(&context);
-    RTCRayHit rh;
-    rh.ray.org_x = static_cast<float>(o.x());
-    rh.ray.org_y = static_cast<float>(o.y());
-    rh.ray.org_z = static_cast<float>(o.z());
-    rh.ray.dir_x = static_cast<float>(d.x());
-    rh.ray.dir_y = static_cast<float>(d.y());
-    rh.ray.dir_z = static_cast<float>(d.z());
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = static_cast<float>(std::min(max_distance, 1e30));
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.flags = 0;
-    rh.ray.time = 0.0f;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(m.embree->scene(), &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
-    hit.triangle = static_cast<int>(rh.hit.primID);
-    hit.distance = rh.ray.tfar;
+    const EmbreeScene::RayHit h = m.embree->intersect(origin, d, 0.0, max_distance);
+    if (h.primitive < 0) return hit;
+    hit.triangle = h.primitive;
+    hit.distance = h.distance;
     hit.point = origin + hit.distance * d;
     return hit;
 }

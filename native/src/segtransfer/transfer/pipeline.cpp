@@ -3,6 +3,7 @@
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/options.h"
 #include "segtransfer/transfer/proxy_path.h"
+#include "segtransfer/transfer/thickness.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
@@ -155,23 +156,34 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
 // of the body around them.
 class TargetBody {
 public:
-    TargetBody(const Mesh& mesh, const ProxyOptions& options)
-        : body_(&alignment_body(mesh, options, storage_, kept_)) {}
+    TargetBody(const Mesh& mesh, const ProxyOptions& options, Report& report)
+        : body_(&alignment_body(mesh, options, storage_, kept_)) {
+        StageTimer timer(report, "thickness");
+        thickness_ = triangle_thickness(*body_);
+    }
     TargetBody(const TargetBody&) = delete;
     TargetBody& operator=(const TargetBody&) = delete;
 
     const Mesh& mesh() const { return *body_; }
     AreaShares shares(const std::vector<int>& triangle_labels) const {
-        if (kept_.empty()) return part_area_shares(*body_, triangle_labels);  // the mesh itself
-        std::vector<int> sub(kept_.size());
-        for (size_t i = 0; i < kept_.size(); ++i) sub[i] = triangle_labels[kept_[i]];
-        return part_area_shares(*body_, sub);
+        return part_area_shares(*body_, on_body(triangle_labels));
+    }
+    ThicknessProfile thickness(const std::vector<int>& triangle_labels) const {
+        return part_thickness_profile(*body_, thickness_, on_body(triangle_labels));
     }
 
 private:
+    std::vector<int> on_body(const std::vector<int>& triangle_labels) const {
+        if (kept_.empty()) return triangle_labels;  // the mesh itself
+        std::vector<int> sub(kept_.size());
+        for (size_t i = 0; i < kept_.size(); ++i) sub[i] = triangle_labels[kept_[i]];
+        return sub;
+    }
+
     Mesh storage_;
     std::vector<int> kept_;
     const Mesh* body_;
+    std::vector<double> thickness_;  // per triangle of *body_
 };
 
 // What went wrong, for a report; a cancellation is rethrown.
@@ -202,16 +214,22 @@ struct PreparedSource::Impl {
     std::vector<int> working_labels;      // per triangle of proxied.working()
     std::vector<int> node_labels;         // source skeleton node -> majority part (of proxied.working())
     AreaShares shares;                    // part -> share of the source's area
+    ThicknessProfile thickness;           // part -> relative thickness (on the same body)
     // With skeleton_transfer.second_opinion: the source analysed on the other vertex numbering
     // (analysis.canonical_order flipped) and its skeleton nodes' parts.
     AnalysedMesh analysed_second;
     std::vector<int> node_labels_second;
 
-    // The skeleton chain's result and its part areas' distance from the source's (on the
-    // target's body; measured when a body is given or the second opinion needs it, else 1).
+    // The skeleton chain's result and its part areas' and thicknesses' distances from the
+    // source's (on the target's body; measured when a body is given or the second opinion needs
+    // it, else 1 and 0).
     struct SkeletonRun {
         std::vector<int> labels;
         double share_distance = 1.0;
+        double thickness_distance = 0.0;
+        double least_share_distance = -1.0;  // with the second opinion: over the realizations
+        // with the second opinion: every realization's labels (failed ones left out), by name
+        std::vector<std::pair<std::string, std::vector<int>>> realizations;
     };
 
     // analysis options of one vertex numbering (`second`: canonical_order flipped)
@@ -251,16 +269,17 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                                                                  Report& report) const {
     const bool two = options.skeleton_transfer.second_opinion;
     std::optional<TargetBody> own;
-    if (!body && two) body = &own.emplace(target, options.proxy);
-    auto distance = [&](const std::vector<int>& result) {
-        return share_distance(body->shares(result), shares);
+    if (!body && two) body = &own.emplace(target, options.proxy, report);
+    auto judge = [&](SkeletonRun& run) {  // its part areas and thicknesses against the source's
+        run.share_distance = share_distance(body->shares(run.labels), shares);
+        run.thickness_distance = thickness_distance(thickness, shares, body->thickness(run.labels));
     };
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     if (!two) {
         const AnalysedMesh analysis =
             analyse_mesh(t.working(), analysis_options(false), options.skeleton, progress, report);
         SkeletonRun run{transfer_on(t, false, analysis, progress, report)};
-        if (body) run.share_distance = distance(run.labels);
+        if (body) judge(run);
         return run;
     }
     // The target analysed on both numberings at once, each with its own report (the analysis
@@ -313,7 +332,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         try {
             r.run.labels = transfer_on(t, r.pairing.source == 1, analysis.mesh,
                                        label_progress.part(k), r.report);
-            r.run.share_distance = distance(r.run.labels);
+            judge(r.run);
         } catch (...) {
             r.error = std::current_exception();
         }
@@ -321,20 +340,22 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     std::vector<std::string> errors(runs.size());
     for (size_t i = 0; i < runs.size(); ++i)
         if (runs[i].error) errors[i] = error_text(runs[i].error);  // rethrows a cancellation
-    int k = -1;  // the first of the nearest part areas
-    for (size_t i = 0; i < runs.size(); ++i)
-        if (!runs[i].error && (k < 0 || runs[i].run.share_distance < runs[k].run.share_distance))
-            k = static_cast<int>(i);
+    std::vector<RealizationScore> scores;
+    for (const Realization& r : runs)
+        scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance});
+    const int k = choose_realization(scores, options.skeleton_transfer.thickness_weight);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
     report.merge(analyses[chosen.pairing.target].report);
     report.merge_seconds(analyses[1 - chosen.pairing.target].report);
     report.merge(chosen.report);
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
-                   agreements = nlohmann::json::array();
+                   agreements = nlohmann::json::array(), thicknesses = nlohmann::json::array();
     for (size_t i = 0; i < runs.size(); ++i) {
         if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
         distances.push_back(runs[i].error ? nlohmann::json() : nlohmann::json(runs[i].run.share_distance));
+        thicknesses.push_back(runs[i].error ? nlohmann::json()
+                                            : nlohmann::json(runs[i].run.thickness_distance));
         agreements.push_back(runs[i].error ? nlohmann::json()
                              : static_cast<int>(i) == k
                                  ? nlohmann::json(1.0)  // the kept one itself
@@ -350,8 +371,17 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     }
     report.data()["skeleton_second_opinion"] = {
         {"chosen", chosen.pairing.name}, {"realizations", names}, {"share_distance", distances},
-        {"agreement", agreements}};
-    return std::move(runs[k].run);
+        {"thickness_distance", thicknesses}, {"agreement", agreements}};
+    SkeletonRun out = std::move(runs[k].run);
+    for (const Realization& r : runs)
+        if (!r.error && (out.least_share_distance < 0 || r.run.share_distance < out.least_share_distance))
+            out.least_share_distance = r.run.share_distance;
+    for (size_t i = 0; i < runs.size(); ++i)
+        if (!runs[i].error)
+            out.realizations.emplace_back(runs[i].pairing.name, static_cast<int>(i) == k
+                                                                    ? out.labels
+                                                                    : std::move(runs[i].run.labels));
+    return out;
 }
 
 std::vector<int> PreparedSource::Impl::transfer_on(const ProxiedMesh& t, bool second_source,
@@ -370,7 +400,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     Report& report = result.report;
     const AutoOptions& ao = options.auto_method;
     const Progress align_progress = sub_progress(progress, 0.0, 0.15);
-    const TargetBody body(target, options.proxy);
+    const TargetBody body(target, options.proxy, report);
     const std::vector<RigidAlignment> alignments =
         nearest_source->align_candidates(body.mesh(), align_progress, report);
     AutoCandidate rigid;
@@ -383,7 +413,12 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         SkeletonRun run = skeleton(target, &body, sub_progress(progress, 0.15, 1.0), report);
         skel.triangle_labels = std::move(run.labels);
         skel.share_distance = run.share_distance;
+        skel.thickness_distance = run.thickness_distance;
+        skel.least_share_distance = run.least_share_distance;
         skel.ok = true;
+        for (const auto& [name, labels] : run.realizations)
+            result.alternatives["skeleton realization: " + name] =
+                polygon_labels_from_triangles(target, labels);
         const auto& d = report.data()["skeleton_transfer"];
         const double nodes = d.value("target_nodes", 0.0);
         skel.matched_share = nodes > 0 ? d.value("target_nodes_matched", 0.0) / nodes : 0.0;
@@ -423,6 +458,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
             polygon_labels_from_triangles(target, rigid.triangle_labels);
     }
     rigid.share_distance = share_distance(body.shares(rigid.triangle_labels), shares);
+    rigid.thickness_distance = thickness_distance(thickness, shares, body.thickness(rigid.triangle_labels));
     if (skel.ok)
         skel.agreement = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
     AutoChoice choice = choose_auto(rigid, skel, ao);
@@ -437,6 +473,9 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     if (skel.ok) {
         skeleton_json["matched_share"] = skel.matched_share;
         skeleton_json["share_distance"] = skel.share_distance;
+        skeleton_json["thickness_distance"] = skel.thickness_distance;
+        if (skel.least_share_distance >= 0)
+            skeleton_json["least_share_distance"] = skel.least_share_distance;
         skeleton_json["agreement"] = skel.agreement;
     } else {
         skeleton_json["error"] = skel.error;
@@ -444,7 +483,10 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     report.data()["auto"] = {
         {"method", choice.method},
         {"reason", choice.reason},
-        {"nearest", {{"chamfer", rigid.chamfer}, {"share_distance", rigid.share_distance}}},
+        {"nearest",
+         {{"chamfer", rigid.chamfer},
+          {"share_distance", rigid.share_distance},
+          {"thickness_distance", rigid.thickness_distance}}},
         {"skeleton", skeleton_json}};
     if (skel.ok)
         result.alternatives["skeleton"] = polygon_labels_from_triangles(target, skel.triangle_labels);
@@ -487,6 +529,10 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
             : std::make_unique<NearestSource>(source, tri_labels, options.align);
         impl_->shares = body_labelled ? part_area_shares(aligned, body_labels)
                                       : part_area_shares(source, tri_labels);
+        const Mesh& measured = body_labelled ? aligned : source;
+        StageTimer thickness_timer(report, "thickness");
+        impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
+                                                  body_labelled ? body_labels : tri_labels);
     }
     impl_->triangle_labels = tri_labels;
     if (options.method != "nearest") {

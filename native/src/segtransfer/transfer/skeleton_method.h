@@ -31,8 +31,9 @@
 namespace segtransfer {
 
 struct SkeletonTransferOptions {
-    bool second_opinion = true;      //!< run the chain on both vertex numberings (analysis.canonical_order as set and flipped, source and target; the two in parallel) and keep the result whose part area shares are nearer the source's
+    bool second_opinion = true;      //!< run the chain on both vertex numberings (analysis.canonical_order as set and flipped, source and target; the two in parallel) and keep the result whose part areas (and thicknesses: thickness_weight) are nearer the source's
     bool cross_realizations = true;  //!< with second_opinion, also match the source on each numbering with the target on the other (four realizations; two more correspondences and labellings, no more analysis)
+    double thickness_weight = 1.0;   //!< with second_opinion, a realization is judged by its part area distance plus this x its part thickness distance (thickness.h; ln units) from the source's; 0: part areas only
     int smoothing_rounds = 3;        //!< majority-filter passes over triangle neighbours of the node-owner labels (0 = none)
     bool refine_boundaries = false;  //!< carry every source boundary over by chapter 5 and cut the target along them (false: node-owner labels only)
     bool use_snakes = false;         //!< refine each mapped boundary by the snake of 5.6 (false: the mapped boundary is snapped as it is)
@@ -50,7 +51,7 @@ struct SkeletonTransferOptions {
     LabelsOutOptions labels_out;     //!< snapping, cutting, slivers
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_opinion,
-                                                cross_realizations,
+                                                cross_realizations, thickness_weight,
                                                 smoothing_rounds,
                                                 refine_boundaries, use_snakes, volumetric_ratio,
                                                 max_border_shift, anchored_labels, anchored,
