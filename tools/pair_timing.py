@@ -31,12 +31,17 @@ def main() -> None:
     ap.add_argument("--variant", action="append", default=[], help="one --set value; repeatable")
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--stage", action="append", default=[],
+                    help="also the median seconds of this report stage, the source's and the "
+                         "target's (e.g. thickness); repeatable")
     ap.add_argument("--cli", action="append", default=[],
                     help="the segtransfer program (default build/release/bin/segtransfer); repeatable")
     args = ap.parse_args()
     clis = args.cli or [str(ROOT / "build/release/bin/segtransfer")]
     runs = [(cli, v) for cli in clis for v in (args.variant or [""])]
     times: dict[tuple[str, str], list[tuple[float, float]]] = {run: [] for run in runs}
+    stages: dict[tuple[str, str], list[tuple[float, float]]] = {
+        (run, s): [] for run in runs for s in args.stage}
     with tempfile.TemporaryDirectory() as tmp:
         report = Path(tmp) / "report.json"
         for _ in range(args.runs):
@@ -49,6 +54,9 @@ def main() -> None:
                 r = json.loads(report.read_text())
                 times[(cli, v)].append((r["seconds"]["prepare_source"],
                                         r["targets"][0]["seconds"]["total"]))
+                for s in args.stage:
+                    stages[((cli, v), s)].append((r["seconds"].get(s, 0.0),
+                                                  r["targets"][0]["seconds"].get(s, 0.0)))
     for (cli, v), ts in times.items():
         prep = statistics.median(t[0] for t in ts)
         target = statistics.median(t[1] for t in ts)
@@ -56,6 +64,10 @@ def main() -> None:
         name = (cli + ": " if len(clis) > 1 else "") + (v or "defaults")
         print(f"{name}: prepare the source {prep:.3f} s, the target {target:.3f} s, "
               f"the pair {pair:.3f} s (median of {len(ts)})")
+        for s in args.stage:
+            st = stages[((cli, v), s)]
+            print(f"    {s}: the source {statistics.median(t[0] for t in st):.3f} s, "
+                  f"the target {statistics.median(t[1] for t in st):.3f} s")
 
 
 if __name__ == "__main__":

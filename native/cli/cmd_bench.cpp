@@ -304,7 +304,7 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--out", args->out, "Also write the table here (TSV)");
     cmd->add_option("--json", args->json_out, "Write per-pair results here (JSON)");
     cmd->add_option("--limit", args->limit, "At most this many targets per category (0 = all)");
-    cmd->add_option("--defect", args->defect,
+    CLI::Option* defect = cmd->add_option("--defect", args->defect,
                     "Apply this defect to every target before the transfer and score against the "
                     "carried-over labels (" + defect_choices() + "); no Chen et al. metrics then")
         ->check([](const std::string& v) {
@@ -316,7 +316,8 @@ void add_bench_command(CLI::App& app) {
     cmd->add_option("--defect-out", args->defect_out,
                     "Also write each defective mesh here as CATEGORY_ID_DEFECT.obj with its "
                     "ground truth (.seg, one 0-based label per polygon), to look at")
-        ->check(CLI::ExistingDirectory);
+        ->check(CLI::ExistingDirectory)
+        ->needs(defect);
     args->options.add_to(*cmd);
     cmd->callback([args] {
         const int code = run_bench(*args);

@@ -80,3 +80,14 @@ def rotation_matrix(axis, angle):
 def blob_mesh():
     p, idx, sizes, labels = blob()
     return segtransfer.Mesh(p, idx, sizes), labels
+
+
+def write_off(path, positions, indices, sizes):
+    """An OFF file of polygons (flat indices + sizes)."""
+    lines = ["OFF", f"{len(positions)} {len(sizes)} 0"]
+    lines += [" ".join(f"{c:.6f}" for c in p) for p in positions]
+    at = 0
+    for k in sizes:
+        lines.append(" ".join(str(i) for i in [k, *indices[at:at + k]]))
+        at += k
+    path.write_text("\n".join(lines) + "\n")

@@ -11,22 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import blob
+from conftest import blob, write_off
 
 ROOT = Path(__file__).resolve().parents[3]
 RENDER = ROOT / "tools" / "render_skeleton.py"
 
 matplotlib = pytest.importorskip("matplotlib")
-
-
-def write_off(path: Path, positions, indices, sizes):
-    lines = ["OFF", f"{len(positions)} {len(sizes)} 0"]
-    lines += [" ".join(f"{c:.6f}" for c in p) for p in positions]
-    at = 0
-    for k in sizes:
-        lines.append(" ".join(str(i) for i in [k, *indices[at:at + k]]))
-        at += k
-    path.write_text("\n".join(lines) + "\n")
 
 
 def inked(png: Path) -> int:

@@ -529,10 +529,12 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
             : std::make_unique<NearestSource>(source, tri_labels, options.align);
         impl_->shares = body_labelled ? part_area_shares(aligned, body_labels)
                                       : part_area_shares(source, tri_labels);
-        const Mesh& measured = body_labelled ? aligned : source;
-        StageTimer thickness_timer(report, "thickness");
-        impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
-                                                  body_labelled ? body_labels : tri_labels);
+        if (options.method != "nearest") {  // the skeleton realizations and auto judge by it
+            const Mesh& measured = body_labelled ? aligned : source;
+            StageTimer thickness_timer(report, "thickness");
+            impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
+                                                      body_labelled ? body_labels : tri_labels);
+        }
     }
     impl_->triangle_labels = tri_labels;
     if (options.method != "nearest") {
