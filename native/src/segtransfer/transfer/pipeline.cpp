@@ -166,18 +166,23 @@ public:
 
     const Mesh& mesh() const { return *body_; }
     AreaShares shares(const std::vector<int>& triangle_labels) const {
-        return part_area_shares(*body_, on_body(triangle_labels));
+        std::vector<int> storage;
+        return part_area_shares(*body_, on_body(triangle_labels, storage));
     }
     ThicknessProfile thickness(const std::vector<int>& triangle_labels) const {
-        return part_thickness_profile(*body_, thickness_, on_body(triangle_labels));
+        std::vector<int> storage;
+        return part_thickness_profile(*body_, thickness_, on_body(triangle_labels, storage));
     }
 
 private:
-    std::vector<int> on_body(const std::vector<int>& triangle_labels) const {
-        if (kept_.empty()) return triangle_labels;  // the mesh itself
-        std::vector<int> sub(kept_.size());
-        for (size_t i = 0; i < kept_.size(); ++i) sub[i] = triangle_labels[kept_[i]];
-        return sub;
+    // The labels of the body's triangles: `triangle_labels` itself when the body is the mesh,
+    // else the kept triangles' labels, in `storage`.
+    const std::vector<int>& on_body(const std::vector<int>& triangle_labels,
+                                    std::vector<int>& storage) const {
+        if (kept_.empty()) return triangle_labels;
+        storage.resize(kept_.size());
+        for (size_t i = 0; i < kept_.size(); ++i) storage[i] = triangle_labels[kept_[i]];
+        return storage;
     }
 
     Mesh storage_;
@@ -238,6 +243,11 @@ struct PreparedSource::Impl {
         if (second) analysis.canonical_order = !analysis.canonical_order;
         return analysis;
     }
+    // Part areas and thicknesses of per-triangle labels of a target, against the source's.
+    RealizationScore judge(const TargetBody& body, const std::vector<int>& labels) const {
+        return {true, share_distance(body.shares(labels), shares),
+                thickness_distance(thickness, shares, body.thickness(labels))};
+    }
     std::vector<int> nearest(const Mesh& target, const Progress& progress, Report& report) const;
     // The skeleton chain; with skeleton_transfer.second_opinion on both vertex numberings, the
     // result whose part areas are nearer the source's.
@@ -270,16 +280,17 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const bool two = options.skeleton_transfer.second_opinion;
     std::optional<TargetBody> own;
     if (!body && two) body = &own.emplace(target, options.proxy, report);
-    auto judge = [&](SkeletonRun& run) {  // its part areas and thicknesses against the source's
-        run.share_distance = share_distance(body->shares(run.labels), shares);
-        run.thickness_distance = thickness_distance(thickness, shares, body->thickness(run.labels));
+    auto judge_run = [&](SkeletonRun& run) {
+        const RealizationScore score = judge(*body, run.labels);
+        run.share_distance = score.share_distance;
+        run.thickness_distance = score.thickness_distance;
     };
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     if (!two) {
         const AnalysedMesh analysis =
             analyse_mesh(t.working(), analysis_options(false), options.skeleton, progress, report);
         SkeletonRun run{transfer_on(t, false, analysis, progress, report)};
-        if (body) judge(run);
+        if (body) judge_run(run);
         return run;
     }
     // The target analysed on both numberings at once, each with its own report (the analysis
@@ -332,7 +343,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         try {
             r.run.labels = transfer_on(t, r.pairing.source == 1, analysis.mesh,
                                        label_progress.part(k), r.report);
-            judge(r.run);
+            judge_run(r.run);
         } catch (...) {
             r.error = std::current_exception();
         }
@@ -373,14 +384,14 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         {"chosen", chosen.pairing.name}, {"realizations", names}, {"share_distance", distances},
         {"thickness_distance", thicknesses}, {"agreement", agreements}};
     SkeletonRun out = std::move(runs[k].run);
-    for (const Realization& r : runs)
-        if (!r.error && (out.least_share_distance < 0 || r.run.share_distance < out.least_share_distance))
-            out.least_share_distance = r.run.share_distance;
-    for (size_t i = 0; i < runs.size(); ++i)
-        if (!runs[i].error)
-            out.realizations.emplace_back(runs[i].pairing.name, static_cast<int>(i) == k
-                                                                    ? out.labels
-                                                                    : std::move(runs[i].run.labels));
+    for (size_t i = 0; i < runs.size(); ++i) {
+        if (runs[i].error) continue;
+        const bool kept = static_cast<int>(i) == k;
+        const double d = kept ? out.share_distance : runs[i].run.share_distance;
+        if (out.least_share_distance < 0 || d < out.least_share_distance) out.least_share_distance = d;
+        out.realizations.emplace_back(runs[i].pairing.name,
+                                      kept ? out.labels : std::move(runs[i].run.labels));
+    }
     return out;
 }
 
@@ -457,8 +468,9 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         result.alternatives["nearest_guided"] =
             polygon_labels_from_triangles(target, rigid.triangle_labels);
     }
-    rigid.share_distance = share_distance(body.shares(rigid.triangle_labels), shares);
-    rigid.thickness_distance = thickness_distance(thickness, shares, body.thickness(rigid.triangle_labels));
+    const RealizationScore rigid_score = judge(body, rigid.triangle_labels);
+    rigid.share_distance = rigid_score.share_distance;
+    rigid.thickness_distance = rigid_score.thickness_distance;
     if (skel.ok)
         skel.agreement = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
     AutoChoice choice = choose_auto(rigid, skel, ao);
