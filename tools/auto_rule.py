@@ -35,19 +35,37 @@ def load(path):
             "gain": (p["data"].get("auto_guided", {}).get("agreement", 0.0)
                      - p["data"].get("auto_guided", {}).get("agreement_unguided", 0.0)),
             "chamfer": a["nearest"]["chamfer"], "near_share": a["nearest"]["share_distance"],
+            "near_thickness": a["nearest"].get("thickness_distance", 0.0),
             "skel_ok": s["ok"], "matched": s.get("matched_share", 0.0),
+            "agreement": s.get("agreement", -1.0),
+            # the kept realization's part areas and thicknesses, which the comparison uses
+            "kept_share": s.get("share_distance", 1.0),
+            "kept_thickness": s.get("thickness_distance", 0.0),
             # the plausibility test's: the nearest realization's part areas (auto_method.h)
             "skel_share": s.get("least_share_distance", s.get("share_distance", 1.0))})
     return rows
 
 
-def rule(r, trust_chamfer, min_matched, max_share, min_gain):
+def rule(r, trust_chamfer, min_matched, max_share, min_gain, min_thickness_gain=0.03,
+         disagreement_override=0.2, thickness_weight=1.0):
     """The decision of choose_auto (transfer/auto_method.cpp) for one pair: the method whose
-    accuracy counts ("guided" = the rigid alignment candidate picked by the skeleton)."""
+    accuracy counts ("guided" = the rigid alignment candidate picked by the skeleton).
+    min_thickness_gain None: no comparison below the matched share."""
     rigid = "guided" if r["gain"] >= min_gain else "nearest"
-    if not r["skel_ok"] or r["matched"] < min_matched or r["skel_share"] > max_share:
+    loose = r["chamfer"] > trust_chamfer
+    if not r["skel_ok"]:
         return rigid
-    return rigid if r["chamfer"] <= trust_chamfer else "skeleton"
+    if r["matched"] < min_matched:
+        if min_thickness_gain is None or not loose or r["skel_share"] > max_share:
+            return rigid
+        clearly = r["near_thickness"] - r["kept_thickness"] >= min_thickness_gain
+        judged = (r["kept_share"] + thickness_weight * r["kept_thickness"]
+                  <= r["near_share"] + thickness_weight * r["near_thickness"])
+        return "skeleton" if clearly and judged else rigid
+    if r["skel_share"] > max_share:
+        disagree = 0 <= r["agreement"] < disagreement_override
+        return "skeleton" if loose and disagree else rigid
+    return "skeleton" if loose else rigid
 
 
 def table(rows, pick):
@@ -122,18 +140,19 @@ def main():
         markdown(rows, t, args.table)
     if args.sweep:
         results = []
-        for tc, mm, mx, mg in itertools.product([0.06, 0.07, 0.08, 0.09, 0.1, 0.12],
-                                                [0.0, 0.3, 0.5, 0.6, 0.7],
-                                                [0.2, 0.25, 0.3, 0.35, 1.0],
-                                                [0.05, 0.1, 0.2, 1.1]):
-            tt = table(rows, lambda r: rule(r, tc, mm, mx, mg))
+        for tc, mm, mx, mg, tg in itertools.product([0.06, 0.07, 0.08, 0.09, 0.1, 0.12],
+                                                    [0.0, 0.3, 0.5, 0.6, 0.7],
+                                                    [0.2, 0.25, 0.3, 0.35, 1.0],
+                                                    [0.05, 0.1, 0.2, 1.1],
+                                                    [None, 0.0, 0.03, 0.05, 0.1]):
+            tt = table(rows, lambda r: rule(r, tc, mm, mx, mg, tg))
             m12, mall, worse = summary(tt)
-            results.append((len(worse), -mall, tc, mm, mx, mg, m12, worse))
+            results.append((len(worse), -mall, tc, mm, mx, mg, tg, m12, worse))
         results.sort(key=lambda x: (x[1], x[0]))
-        for w, nm, tc, mm, mx, mg, m12, worse in results[:15]:
+        for w, nm, tc, mm, mx, mg, tg, m12, worse in results[:15]:
             print(f"trust_chamfer={tc} min_matched_share={mm} max_share_distance={mx} "
-                  f"min_agreement_gain={mg}: mean12 {m12:.3f} all {-nm:.3f} "
-                  f"below the better method in {w}: {', '.join(worse)}")
+                  f"min_agreement_gain={mg} min_thickness_gain={tg}: mean12 {m12:.3f} "
+                  f"all {-nm:.3f} below the better method in {w}: {', '.join(worse)}")
 
 
 if __name__ == "__main__":

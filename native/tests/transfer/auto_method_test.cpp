@@ -73,46 +73,76 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     const double plausible_share = o.max_share_distance / 2;
     AutoCandidate failed;
     failed.error = "no skeleton";
-    AutoChoice c = choose_auto(candidate(0.3, loose), failed, o);
+    AutoChoice c = choose_auto(candidate(0.3, loose), failed, o, 1.0);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("no skeleton"), std::string::npos) << c.reason;
 
     c = choose_auto(candidate(0.3, loose),
-                    candidate(plausible_share, -1, o.min_matched_share / 2), o);
+                    candidate(plausible_share, -1, o.min_matched_share / 2), o, 1.0);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("labelled only"), std::string::npos) << c.reason;
 
-    c = choose_auto(candidate(0.9, loose), candidate(o.max_share_distance + 0.01, -1, 1.0), o);
+    c = choose_auto(candidate(0.9, loose), candidate(o.max_share_distance + 0.01, -1, 1.0), o, 1.0);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("differ from the source"), std::string::npos) << c.reason;
 
     // Far-off part areas, but the two results disagree almost everywhere on a loose fit.
     AutoCandidate disagreeing = candidate(o.max_share_distance + 0.01, -1, 1.0);
     disagreeing.agreement = o.disagreement_override / 2;
-    c = choose_auto(candidate(0.1, loose), disagreeing, o);
+    c = choose_auto(candidate(0.1, loose), disagreeing, o, 1.0);
     EXPECT_EQ(c.method, "skeleton");
     EXPECT_NE(c.reason.find("agree on only"), std::string::npos) << c.reason;
-    c = choose_auto(candidate(0.1, tight), disagreeing, o);
+    c = choose_auto(candidate(0.1, tight), disagreeing, o, 1.0);
     EXPECT_EQ(c.method, "nearest");
 
-    c = choose_auto(candidate(0.3, tight), candidate(plausible_share, -1, 1.0), o);
+    c = choose_auto(candidate(0.3, tight), candidate(plausible_share, -1, 1.0), o, 1.0);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("fits closely"), std::string::npos) << c.reason;
 
-    c = choose_auto(candidate(0.3, loose), candidate(plausible_share, -1, 1.0), o);
+    c = choose_auto(candidate(0.3, loose), candidate(plausible_share, -1, 1.0), o, 1.0);
     EXPECT_EQ(c.method, "skeleton");
     EXPECT_NE(c.reason.find("loose"), std::string::npos) << c.reason;
+
+    // Below the matched share, on a loose fit, the skeleton result is kept only when its part
+    // thicknesses are clearly nearer the source's and areas + thicknesses no farther.
+    const double few = o.min_matched_share / 2;
+    AutoCandidate rigid = candidate(0.3, loose);
+    rigid.thickness_distance = 0.3;
+    AutoCandidate thinner = candidate(plausible_share, -1, few);
+    thinner.thickness_distance = rigid.thickness_distance - 2 * o.min_thickness_gain;
+    c = choose_auto(rigid, thinner, o, 1.0);
+    EXPECT_EQ(c.method, "skeleton");
+    EXPECT_NE(c.reason.find("nearer part thicknesses"), std::string::npos) << c.reason;
+    AutoOptions refuse = o;
+    refuse.compare_below_matched = false;
+    EXPECT_EQ(choose_auto(rigid, thinner, refuse, 1.0).method, "nearest");
+    EXPECT_EQ(choose_auto(candidate(0.3, tight), thinner, o, 1.0).method, "nearest");
+    AutoCandidate slightly = thinner;
+    slightly.thickness_distance = rigid.thickness_distance - o.min_thickness_gain / 2;
+    c = choose_auto(rigid, slightly, o, 1.0);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("not clearly better"), std::string::npos) << c.reason;
+    // Thinner parts but areas so much farther that the two together are worse; with the
+    // thicknesses weighed ten times the same result wins.
+    AutoCandidate far_areas = thinner;
+    far_areas.share_distance = o.max_share_distance * 0.99;
+    AutoCandidate close_rigid = rigid;
+    close_rigid.share_distance = 0.0;
+    EXPECT_GT(far_areas.share_distance + far_areas.thickness_distance,
+              close_rigid.thickness_distance);
+    EXPECT_EQ(choose_auto(close_rigid, far_areas, o, 1.0).method, "nearest");
+    EXPECT_EQ(choose_auto(close_rigid, far_areas, o, 10.0).method, "skeleton");
 
     // With several realizations the nearest one's part areas judge whether the chain can be
     // trusted here (the kept one was chosen by areas and thicknesses together).
     AutoCandidate realizations = candidate(o.max_share_distance + 0.01, -1, 1.0);
     realizations.least_share_distance = plausible_share;
-    c = choose_auto(candidate(0.3, loose), realizations, o);
+    c = choose_auto(candidate(0.3, loose), realizations, o, 1.0);
     EXPECT_EQ(c.method, "skeleton");
     EXPECT_NE(c.reason.find("nearest realization"), std::string::npos) << c.reason;
     realizations.least_share_distance = o.max_share_distance + 0.02;
     realizations.share_distance = plausible_share;  // (cannot be below the least; the least rules)
-    c = choose_auto(candidate(0.3, loose), realizations, o);
+    c = choose_auto(candidate(0.3, loose), realizations, o, 1.0);
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("nearest realization"), std::string::npos) << c.reason;
 }

@@ -63,19 +63,42 @@ std::string number(double x) {
 }  // namespace
 
 AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skeleton,
-                       const AutoOptions& options) {
+                       const AutoOptions& options, double thickness_weight) {
     if (!skeleton.ok)
         return {"nearest", "the skeleton method failed on this target (" + skeleton.error + ")"};
-    if (skeleton.matched_share < options.min_matched_share)
-        return {"nearest", "the skeleton correspondence labelled only " +
-                               number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
-                               number(100 * options.min_matched_share) + "%)"};
     const bool loose = !(nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer);
     // The part areas of the nearest realization: whether the chain can give plausible parts here.
     const bool several = skeleton.least_share_distance >= 0;
     const double areas = several ? skeleton.least_share_distance : skeleton.share_distance;
     const std::string nearest_realization = several ? " in its nearest realization" : "";
     const std::string areas_text = number(areas) + nearest_realization;
+    if (skeleton.matched_share < options.min_matched_share) {
+        const std::string few = "the skeleton correspondence labelled only " +
+                                number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
+                                number(100 * options.min_matched_share) + "%)";
+        if (!options.compare_below_matched || !loose || areas > options.max_share_distance)
+            return {"nearest", few};
+        // Little of the target was explained by the correspondence: the skeleton result must show
+        // clearly better parts than the rigid one, by thickness (which tells a wing from a
+        // fuselage) and by areas and thicknesses together.
+        const double gain = nearest.thickness_distance - skeleton.thickness_distance;
+        const double judged_skeleton =
+            skeleton.share_distance + thickness_weight * skeleton.thickness_distance;
+        const double judged_rigid =
+            nearest.share_distance + thickness_weight * nearest.thickness_distance;
+        const std::string thicknesses = "part thicknesses " + number(skeleton.thickness_distance) +
+                                        " from the source's against the rigid result's " +
+                                        number(nearest.thickness_distance);
+        const std::string together = "part areas and thicknesses together " +
+                                     number(judged_skeleton) + " against " + number(judged_rigid);
+        if (gain >= options.min_thickness_gain && judged_skeleton <= judged_rigid)
+            return {"skeleton", few + ", but the rigid alignment is loose (chamfer " +
+                                    number(nearest.chamfer) + ") and the skeleton result has nearer " +
+                                    thicknesses + " and " + together};
+        return {"nearest", few + ", and the skeleton result is not clearly better than the rigid one (" +
+                               thicknesses + ", needed " + number(options.min_thickness_gain) +
+                               " nearer; " + together + ")"};
+    }
     if (areas > options.max_share_distance) {
         if (loose && skeleton.agreement >= 0 && skeleton.agreement < options.disagreement_override)
             return {"skeleton", "the rigid and skeleton results agree on only " +

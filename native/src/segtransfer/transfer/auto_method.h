@@ -25,11 +25,14 @@ struct AutoOptions {
     double min_agreement_gain = 0.1;   //!< a candidate replaces the best-fitting one only when it agrees with the skeleton result on at least this much more of the area
     double disagreement_override = 0.2;  //!< when the rigid and skeleton results agree on less than this share of the area and the rigid fit is loose, one of them is badly wrong and the skeleton result is kept even if its part areas are far from the source's (0 = never)
     double max_part_ratio = 3.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
+    bool compare_below_matched = true;  //!< a skeleton result below min_matched_share is still kept, on a loose rigid fit with plausible part areas, when its part thicknesses are nearer the source's than the rigid result's by at least min_thickness_gain and its part areas + thickness_weight x thicknesses are no farther (false: refused outright)
+    double min_thickness_gain = 0.03;  //!< see compare_below_matched (ln units, thickness.h)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
                                                 min_agreement_gain, disagreement_override,
-                                                max_part_ratio)
+                                                max_part_ratio, compare_below_matched,
+                                                min_thickness_gain)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -72,10 +75,11 @@ struct AutoChoice {
     std::string reason;  //!< one sentence for the report
 };
 
-//! The decision rule (documented in docs/stages/transfer.md). `nearest` must be ok; a failed
-//! skeleton candidate falls back to nearest.
+//! The decision rule (documented in docs/stages/auto.md). `nearest` must be ok; a failed
+//! skeleton candidate falls back to nearest. `thickness_weight` weighs the part thicknesses
+//! against the part areas where the two results are compared (skeleton_transfer's).
 AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skeleton,
-                       const AutoOptions& options);
+                       const AutoOptions& options, double thickness_weight);
 
 //! Per-part fallback (options.max_part_ratio > 0): where the skeleton result gives a part an
 //! implausible area (its share against the source's outside [1/ratio, ratio]), the triangles

@@ -361,8 +361,19 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     report.merge_seconds(analyses[1 - chosen.pairing.target].report);
     report.merge(chosen.report);
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
-                   agreements = nlohmann::json::array(), thicknesses = nlohmann::json::array();
+                   agreements = nlohmann::json::array(), thicknesses = nlohmann::json::array(),
+                   matched = nlohmann::json::array(), leaf_costs = nlohmann::json::array();
     for (size_t i = 0; i < runs.size(); ++i) {
+        // each realization's correspondence, as its own report has it (for the record: which
+        // signals would tell the realizations apart)
+        const nlohmann::json& d = runs[i].report.data();
+        const auto st = d.find("skeleton_transfer");
+        const bool has = !runs[i].error && st != d.end() && st->is_object();
+        const double nodes = has ? st->value("target_nodes", 0.0) : 0.0;
+        matched.push_back(has && nodes > 0 ? nlohmann::json(st->value("target_nodes_matched", 0.0) / nodes)
+                                           : nlohmann::json());
+        leaf_costs.push_back(has && st->contains("log10_leaf_cost") ? (*st)["log10_leaf_cost"]
+                                                                    : nlohmann::json());
         if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
         distances.push_back(runs[i].error ? nlohmann::json() : nlohmann::json(runs[i].run.share_distance));
         thicknesses.push_back(runs[i].error ? nlohmann::json()
@@ -380,9 +391,21 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                             "); another decided",
                         "target");
     }
+    nlohmann::json pairwise = nlohmann::json::array();  // agreement of every two realizations
+    for (size_t i = 0; i < runs.size(); ++i) {
+        nlohmann::json row = nlohmann::json::array();
+        for (size_t j = 0; j < runs.size(); ++j)
+            row.push_back(runs[i].error || runs[j].error ? nlohmann::json()
+                          : i == j ? nlohmann::json(1.0)
+                                   : nlohmann::json(label_agreement(target, runs[i].run.labels,
+                                                                    runs[j].run.labels)));
+        pairwise.push_back(std::move(row));
+    }
     report.data()["skeleton_second_opinion"] = {
         {"chosen", chosen.pairing.name}, {"realizations", names}, {"share_distance", distances},
-        {"thickness_distance", thicknesses}, {"agreement", agreements}};
+        {"thickness_distance", thicknesses}, {"agreement", agreements},
+        {"matched_share", matched}, {"log10_leaf_cost", leaf_costs},
+        {"pairwise_agreement", pairwise}};
     SkeletonRun out = std::move(runs[k].run);
     for (size_t i = 0; i < runs.size(); ++i) {
         if (runs[i].error) continue;
@@ -420,6 +443,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     rigid.ok = true;
     rigid.chamfer = alignments.front().chamfer;
     AutoCandidate skel;
+    std::vector<std::pair<std::string, std::vector<int>>> realizations;
     try {
         SkeletonRun run = skeleton(target, &body, sub_progress(progress, 0.15, 1.0), report);
         skel.triangle_labels = std::move(run.labels);
@@ -427,7 +451,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         skel.thickness_distance = run.thickness_distance;
         skel.least_share_distance = run.least_share_distance;
         skel.ok = true;
-        for (const auto& [name, labels] : run.realizations)
+        realizations = std::move(run.realizations);
+        for (const auto& [name, labels] : realizations)
             result.alternatives["skeleton realization: " + name] =
                 polygon_labels_from_triangles(target, labels);
         const auto& d = report.data()["skeleton_transfer"];
@@ -473,7 +498,11 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     rigid.thickness_distance = rigid_score.thickness_distance;
     if (skel.ok)
         skel.agreement = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
-    AutoChoice choice = choose_auto(rigid, skel, ao);
+    nlohmann::json rigid_agreements = nlohmann::json::object();  // for the record
+    for (const auto& [name, labels] : realizations)
+        rigid_agreements[name] = label_agreement(target, rigid.triangle_labels, labels);
+    AutoChoice choice =
+        choose_auto(rigid, skel, ao, options.skeleton_transfer.thickness_weight);
     if (choice.method == "nearest" && guided > 0)
         choice.reason += "; the rigid alignment is candidate " + std::to_string(guided + 1) +
                          " of " + std::to_string(alignments.size()) +
@@ -489,6 +518,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         if (skel.least_share_distance >= 0)
             skeleton_json["least_share_distance"] = skel.least_share_distance;
         skeleton_json["agreement"] = skel.agreement;
+        if (!realizations.empty()) skeleton_json["realization_agreement"] = rigid_agreements;
     } else {
         skeleton_json["error"] = skel.error;
     }
