@@ -177,6 +177,24 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
             ASSERT_NE(it, r.alternatives.end()) << name;
             EXPECT_EQ(it->second.size(), r.labels.size());
         }
+        // The per-realization record: matched shares in [0, 1], a square agreement matrix
+        // with ones on its diagonal, each realization's agreement with the rigid result.
+        ASSERT_EQ(second.at("matched_share").size(), 4u);
+        ASSERT_EQ(second.at("log10_leaf_cost").size(), 4u);
+        const auto& pairwise = second.at("pairwise_agreement");
+        ASSERT_EQ(pairwise.size(), 4u);
+        for (size_t i = 0; i < 4; ++i) {
+            const double m = second.at("matched_share")[i];
+            EXPECT_TRUE(m >= 0.0 && m <= 1.0) << m;
+            ASSERT_EQ(pairwise[i].size(), 4u);
+            EXPECT_DOUBLE_EQ(pairwise[i][i].get<double>(), 1.0);
+            for (size_t j = 0; j < 4; ++j)
+                EXPECT_DOUBLE_EQ(pairwise[i][j].get<double>(), pairwise[j][i].get<double>());
+        }
+        const auto& rigid_agreement = d.at("skeleton").at("realization_agreement");
+        EXPECT_EQ(rigid_agreement.size(), 4u);
+        EXPECT_DOUBLE_EQ(rigid_agreement.at(second.at("chosen").get<std::string>()).get<double>(),
+                         d.at("skeleton").at("agreement").get<double>());
         if (!r.report.data().at("auto").contains("parts"))
             EXPECT_EQ(r.alternatives.at("skeleton"),
                       r.alternatives.at("skeleton realization: " +
