@@ -147,6 +147,22 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     EXPECT_NE(c.reason.find("nearest realization"), std::string::npos) << c.reason;
 }
 
+TEST(AutoMethod, AGuidedRigidCandidateMustAgreeMoreAndMeasureNoFarther) {
+    AutoOptions o;
+    const RealizationScore best_fit{true, 0.10, 0.20};  // judged 0.3 with weight 1
+    const RealizationScore nearer{true, 0.05, 0.20}, farther{true, 0.10, 0.30};
+    EXPECT_TRUE(guided_candidate_wins(0.8, 0.7, nearer, best_fit, o, 1.0));
+    EXPECT_TRUE(guided_candidate_wins(0.8, 0.7, best_fit, best_fit, o, 1.0));  // as near: fine
+    EXPECT_FALSE(guided_candidate_wins(0.7, 0.7, nearer, best_fit, o, 1.0));  // agreement first
+    EXPECT_FALSE(guided_candidate_wins(0.8, 0.7, farther, best_fit, o, 1.0));
+    // the weight: {0.0, 0.3} is judged 0.3 (as near) with weight 1, 0.6 (farther) with 2
+    const RealizationScore thick{true, 0.0, 0.3};
+    EXPECT_TRUE(guided_candidate_wins(0.8, 0.7, thick, best_fit, o, 1.0));
+    EXPECT_FALSE(guided_candidate_wins(0.8, 0.7, thick, best_fit, o, 2.0));
+    o.guide_needs_nearer_parts = false;  // agreement alone, as before
+    EXPECT_TRUE(guided_candidate_wins(0.8, 0.7, farther, best_fit, o, 1.0));
+}
+
 // End to end: both methods run, the choice is reported, the labels are the chosen method's.
 TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
     const PosedPair pair = posed_pair();

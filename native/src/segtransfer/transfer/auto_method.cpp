@@ -42,6 +42,17 @@ int choose_realization(const std::vector<RealizationScore>& scores, double thick
     return k;
 }
 
+bool guided_candidate_wins(double agreement, double to_beat, const RealizationScore& candidate,
+                           const RealizationScore& best_fit, const AutoOptions& options,
+                           double thickness_weight) {
+    if (!(agreement > to_beat)) return false;
+    if (!options.guide_needs_nearer_parts) return true;
+    const auto judged = [&](const RealizationScore& s) {
+        return s.share_distance + thickness_weight * s.thickness_distance;
+    };
+    return judged(candidate) <= judged(best_fit);
+}
+
 double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b) {
     const auto areas = triangle_areas(mesh);
     double same = 0, total = 0;

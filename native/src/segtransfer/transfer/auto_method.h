@@ -22,6 +22,7 @@ struct AutoOptions {
     double max_share_distance = 0.25;  //!< ... and when its part areas differ from the source's by at most this (total variation, 0-1)
     bool guide_rigid = true;           //!< among the rigid alignment candidates whose chamfer is within `chamfer_slack` of the best, use the one whose labels agree best with the skeleton method's (resolves symmetric flips)
     double chamfer_slack = 0.25;       //!< relative: candidates up to (1 + this) x the best chamfer compete
+    bool guide_needs_nearer_parts = true;  //!< with guide_rigid: a candidate also needs part areas + thickness_weight x thicknesses no farther from the source's than the best-fitting one's (an implausible skeleton result cannot guide to a worse-measuring alignment)
     double min_agreement_gain = 0.1;   //!< a candidate replaces the best-fitting one only when it agrees with the skeleton result on at least this much more of the area
     double disagreement_override = 0.2;  //!< when the rigid and skeleton results agree on less than this share of the area and the rigid fit is loose, one of them is badly wrong and the skeleton result is kept even if its part areas are far from the source's (0 = never)
     double max_part_ratio = 3.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
@@ -32,7 +33,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_
                                                 max_share_distance, guide_rigid, chamfer_slack,
                                                 min_agreement_gain, disagreement_override,
                                                 max_part_ratio, compare_below_matched,
-                                                min_thickness_gain)
+                                                min_thickness_gain, guide_needs_nearer_parts)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -53,6 +54,14 @@ struct RealizationScore {
 //! The realization to keep: the first of the least share_distance + thickness_weight x
 //! thickness_distance among those that ran; -1 when none did.
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight);
+
+//! Whether a rigid alignment candidate replaces the best-fitting one when the skeleton result
+//! guides (AutoOptions::guide_rigid): it agrees with the skeleton result on more than
+//! `to_beat` of the area and, with guide_needs_nearer_parts, its part areas +
+//! thickness_weight x thicknesses are no farther from the source's than the best fit's.
+bool guided_candidate_wins(double agreement, double to_beat, const RealizationScore& candidate,
+                           const RealizationScore& best_fit, const AutoOptions& options,
+                           double thickness_weight);
 
 //! Area-weighted share of the triangles where two labellings of one mesh agree.
 double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b);

@@ -468,6 +468,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     if (skel.ok && ao.guide_rigid) {
         const double first = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
         double best = first + ao.min_agreement_gain;  // to beat
+        const RealizationScore best_fit = judge(body, rigid.triangle_labels);
         size_t chosen = 0;
         for (size_t i = 1; i < alignments.size(); ++i) {
             if (!(alignments[i].chamfer <= alignments.front().chamfer * (1.0 + ao.chamfer_slack)))
@@ -477,7 +478,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
             auto candidate = nearest_source->transfer(target, alignments[i], Progress(), scratch);
             relabel_small_pieces_of_input(target, options.proxy, candidate, scratch);
             const double a = label_agreement(target, candidate, skel.triangle_labels);
-            if (a > best) {
+            if (guided_candidate_wins(a, best, judge(body, candidate), best_fit, ao,
+                                      options.skeleton_transfer.thickness_weight)) {
                 best = a;
                 chosen = i;
                 rigid.triangle_labels = std::move(candidate);
