@@ -36,7 +36,8 @@ int choose_realization(const std::vector<RealizationScore>& scores, double thick
     double best = 0;
     for (size_t i = 0; i < scores.size(); ++i) {
         if (!scores[i].ok) continue;
-        const double s = scores[i].share_distance + thickness_weight * scores[i].thickness_distance;
+        const double s =
+            judged_distance(scores[i].share_distance, scores[i].thickness_distance, thickness_weight);
         if (k < 0 || s < best) k = static_cast<int>(i), best = s;
     }
     return k;
@@ -47,10 +48,8 @@ bool guided_candidate_wins(double agreement, double to_beat, const RealizationSc
                            double thickness_weight) {
     if (!(agreement > to_beat)) return false;
     if (!options.guide_needs_nearer_parts) return true;
-    const auto judged = [&](const RealizationScore& s) {
-        return s.share_distance + thickness_weight * s.thickness_distance;
-    };
-    return judged(candidate) <= judged(best_fit);
+    return judged_distance(candidate.share_distance, candidate.thickness_distance, thickness_weight) <=
+           judged_distance(best_fit.share_distance, best_fit.thickness_distance, thickness_weight);
 }
 
 double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b) {
@@ -93,10 +92,10 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
         // clearly better parts than the rigid one, by thickness (which tells a wing from a
         // fuselage) and by areas and thicknesses together.
         const double gain = nearest.thickness_distance - skeleton.thickness_distance;
-        const double judged_skeleton =
-            skeleton.share_distance + thickness_weight * skeleton.thickness_distance;
+        const double judged_skeleton = judged_distance(
+            skeleton.share_distance, skeleton.thickness_distance, thickness_weight);
         const double judged_rigid =
-            nearest.share_distance + thickness_weight * nearest.thickness_distance;
+            judged_distance(nearest.share_distance, nearest.thickness_distance, thickness_weight);
         const std::string thicknesses = "part thicknesses " + number(skeleton.thickness_distance) +
                                         " from the source's against the rigid result's " +
                                         number(nearest.thickness_distance);

@@ -51,6 +51,13 @@ struct RealizationScore {
     double thickness_distance = 0.0;  //!< part thicknesses against the source's (thickness.h)
 };
 
+//! The distance by which results are compared with the source: part areas plus
+//! thickness_weight x part thicknesses.
+inline double judged_distance(double share_distance, double thickness_distance,
+                              double thickness_weight) {
+    return share_distance + thickness_weight * thickness_distance;
+}
+
 //! The realization to keep: the first of the least share_distance + thickness_weight x
 //! thickness_distance among those that ran; -1 when none did.
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight);

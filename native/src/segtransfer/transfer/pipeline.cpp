@@ -133,6 +133,13 @@ nlohmann::json load_preset(const std::string& name_or_path) {
 
 namespace {
 
+// Share of the target's skeleton nodes the correspondence labelled directly, from the
+// skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.
+double matched_share_of(const nlohmann::json& skeleton_transfer) {
+    const double nodes = skeleton_transfer.value("target_nodes", 0.0);
+    return nodes > 0 ? skeleton_transfer.value("target_nodes_matched", 0.0) / nodes : -1.0;
+}
+
 // Progress of a sub-task mapped onto [from, to] of the caller's.
 Progress sub_progress(const Progress& progress, double from, double to) {
     return Progress(
@@ -360,29 +367,35 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     report.merge(analyses[chosen.pairing.target].report);
     report.merge_seconds(analyses[1 - chosen.pairing.target].report);
     report.merge(chosen.report);
+    // Agreement of every two realizations (null for a failed one); the kept one's row is
+    // `agreement`.
+    const size_t n = runs.size();
+    std::vector<std::vector<nlohmann::json>> pairwise(n, std::vector<nlohmann::json>(n));
+    for (size_t i = 0; i < n; ++i) {
+        if (runs[i].error) continue;
+        pairwise[i][i] = 1.0;
+        for (size_t j = i + 1; j < n; ++j)
+            if (!runs[j].error)
+                pairwise[i][j] = pairwise[j][i] =
+                    label_agreement(target, runs[i].run.labels, runs[j].run.labels);
+    }
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
-                   agreements = nlohmann::json::array(), thicknesses = nlohmann::json::array(),
-                   matched = nlohmann::json::array(), leaf_costs = nlohmann::json::array();
-    for (size_t i = 0; i < runs.size(); ++i) {
+                   thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
+                   leaf_costs = nlohmann::json::array();
+    for (size_t i = 0; i < n; ++i) {
         // each realization's correspondence, as its own report has it (for the record: which
         // signals would tell the realizations apart)
         const nlohmann::json& d = runs[i].report.data();
         const auto st = d.find("skeleton_transfer");
         const bool has = !runs[i].error && st != d.end() && st->is_object();
-        const double nodes = has ? st->value("target_nodes", 0.0) : 0.0;
-        matched.push_back(has && nodes > 0 ? nlohmann::json(st->value("target_nodes_matched", 0.0) / nodes)
-                                           : nlohmann::json());
+        const double share = has ? matched_share_of(*st) : -1.0;
+        matched.push_back(share >= 0 ? nlohmann::json(share) : nlohmann::json());
         leaf_costs.push_back(has && st->contains("log10_leaf_cost") ? (*st)["log10_leaf_cost"]
                                                                     : nlohmann::json());
         if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
         distances.push_back(runs[i].error ? nlohmann::json() : nlohmann::json(runs[i].run.share_distance));
         thicknesses.push_back(runs[i].error ? nlohmann::json()
                                             : nlohmann::json(runs[i].run.thickness_distance));
-        agreements.push_back(runs[i].error ? nlohmann::json()
-                             : static_cast<int>(i) == k
-                                 ? nlohmann::json(1.0)  // the kept one itself
-                                 : nlohmann::json(label_agreement(target, chosen.run.labels,
-                                                                  runs[i].run.labels)));
         names.push_back(runs[i].pairing.name);
         if (runs[i].error)
             report.warn("skeleton_realization_failed",
@@ -391,19 +404,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                             "); another decided",
                         "target");
     }
-    nlohmann::json pairwise = nlohmann::json::array();  // agreement of every two realizations
-    for (size_t i = 0; i < runs.size(); ++i) {
-        nlohmann::json row = nlohmann::json::array();
-        for (size_t j = 0; j < runs.size(); ++j)
-            row.push_back(runs[i].error || runs[j].error ? nlohmann::json()
-                          : i == j ? nlohmann::json(1.0)
-                                   : nlohmann::json(label_agreement(target, runs[i].run.labels,
-                                                                    runs[j].run.labels)));
-        pairwise.push_back(std::move(row));
-    }
     report.data()["skeleton_second_opinion"] = {
         {"chosen", chosen.pairing.name}, {"realizations", names}, {"share_distance", distances},
-        {"thickness_distance", thicknesses}, {"agreement", agreements},
+        {"thickness_distance", thicknesses}, {"agreement", pairwise[k]},
         {"matched_share", matched}, {"log10_leaf_cost", leaf_costs},
         {"pairwise_agreement", pairwise}};
     SkeletonRun out = std::move(runs[k].run);
@@ -455,9 +458,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         for (const auto& [name, labels] : realizations)
             result.alternatives["skeleton realization: " + name] =
                 polygon_labels_from_triangles(target, labels);
-        const auto& d = report.data()["skeleton_transfer"];
-        const double nodes = d.value("target_nodes", 0.0);
-        skel.matched_share = nodes > 0 ? d.value("target_nodes_matched", 0.0) / nodes : 0.0;
+        skel.matched_share = std::max(0.0, matched_share_of(report.data()["skeleton_transfer"]));
     } catch (const std::exception&) {
         skel.error = error_text(std::current_exception());  // rethrows a cancellation
     }
@@ -465,10 +466,11 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     // The skeleton result picks among rigid alignments of nearly equal fit (symmetric shapes
     // have several: an airplane upside down fits almost as well).
     size_t guided = 0;  // which alignment candidate labels the rigid result
+    RealizationScore rigid_score = judge(body, rigid.triangle_labels);  // of the labels kept
     if (skel.ok && ao.guide_rigid) {
         const double first = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
         double best = first + ao.min_agreement_gain;  // to beat
-        const RealizationScore best_fit = judge(body, rigid.triangle_labels);
+        const RealizationScore best_fit = rigid_score;
         size_t chosen = 0;
         for (size_t i = 1; i < alignments.size(); ++i) {
             if (!(alignments[i].chamfer <= alignments.front().chamfer * (1.0 + ao.chamfer_slack)))
@@ -478,11 +480,13 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
             auto candidate = nearest_source->transfer(target, alignments[i], Progress(), scratch);
             relabel_small_pieces_of_input(target, options.proxy, candidate, scratch);
             const double a = label_agreement(target, candidate, skel.triangle_labels);
-            if (guided_candidate_wins(a, best, judge(body, candidate), best_fit, ao,
+            const RealizationScore score = judge(body, candidate);
+            if (guided_candidate_wins(a, best, score, best_fit, ao,
                                       options.skeleton_transfer.thickness_weight)) {
                 best = a;
                 chosen = i;
                 rigid.triangle_labels = std::move(candidate);
+                rigid_score = score;
             }
         }
         if (chosen == 0) best = first;
@@ -495,7 +499,6 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         result.alternatives["nearest_guided"] =
             polygon_labels_from_triangles(target, rigid.triangle_labels);
     }
-    const RealizationScore rigid_score = judge(body, rigid.triangle_labels);
     rigid.share_distance = rigid_score.share_distance;
     rigid.thickness_distance = rigid_score.thickness_distance;
     if (skel.ok)
