@@ -60,6 +60,34 @@ struct Walk {
     enum Status : char { Running, Closed, Open, Dead } status;
 };
 
+// Where a contour leaving triangle t through its edge e enters next, all that one triangle step
+// needs in one record (one memory access on the walk's dependency chain instead of three):
+// the triangle across that edge (-1: a boundary or non-manifold edge), its vertex opposite the
+// edge, the edge's two vertices in that triangle's order, and the edges leaving the triangle
+// from each of them to the opposite vertex.
+struct Crossing {
+    int t;           // triangle across (-1: none)
+    int a, b, c;     // its corners: entry edge a-b (in its order), opposite vertex c
+    signed char exit_ca, exit_bc;  // its edge indices of c-a and b-c
+};
+
+// The crossing of every triangle edge, indexed 3 * t + e.
+std::vector<Crossing> crossings(const Mesh& mesh, const MeshTopology& topo) {
+    std::vector<Crossing> out(3 * mesh.triangles.size());
+    for (int t = 0; t < mesh.triangle_count(); ++t)
+        for (int e = 0; e < 3; ++e) {
+            Crossing& x = out[3 * t + e];
+            x.t = topo.triangle_neighbors[t][e];
+            if (x.t < 0) continue;
+            const int en = topo.triangle_neighbor_edge[t][e];
+            const auto& f = mesh.triangles[x.t];
+            x.a = f[en], x.b = f[(en + 1) % 3], x.c = f[(en + 2) % 3];
+            x.exit_ca = static_cast<signed char>((en + 2) % 3);
+            x.exit_bc = static_cast<signed char>((en + 1) % 3);
+        }
+    return out;
+}
+
 struct Plane {
     Vec3 d;        // plane normal
     Vec3 lateral;  // n x d: in the plane, perpendicular to the vertex normal
@@ -69,8 +97,9 @@ class Tracer {
 public:
     // `longest_contour`: no planar contour is longer (it crosses each triangle at most once, so
     // the sum of the triangles' longest edges bounds it); the widening search stops there.
-    Tracer(const Mesh& mesh, const MeshTopology& topo, double longest_contour)
-        : mesh_(mesh), topo_(topo), longest_contour_(longest_contour) {}
+    Tracer(const Mesh& mesh, const MeshTopology& topo, const std::vector<Crossing>& crossings,
+           double longest_contour)
+        : mesh_(mesh), topo_(topo), crossings_(crossings), longest_contour_(longest_contour) {}
 
     // Starts a walk for every ring triangle of v whose edge opposite v the plane cuts.
     void start(int v, const Plane& plane, int direction, std::vector<Walk>& walks) const {
@@ -120,14 +149,13 @@ public:
                 bound_hit_ = true;
                 return;
             }
-            const int tn = topo_.triangle_neighbors[w.t][w.e];
+            const Crossing& x = crossings_[3 * w.t + w.e];
+            const int tn = x.t;
             if (tn < 0) {
                 w.status = Walk::Open;
                 return;
             }
-            const int en = topo_.triangle_neighbor_edge[w.t][w.e];
-            const auto& f = mesh_.triangles[tn];
-            const int c = f[(en + 2) % 3];
+            const int c = x.c;
             if (c == v) {
                 w.length += (p - w.x).norm();
                 w.back_at = tn;
@@ -135,17 +163,17 @@ public:
                 return;
             }
             // Orient the entry edge by vertex identity (robust to inconsistent winding).
-            const int a = f[en], b = f[(en + 1) % 3];
+            const int a = x.a, b = x.b;
             const double s_a = (a == w.va) ? w.sa : w.sb;
             const double s_b = (b == w.vb) ? w.sb : w.sa;
             const double sc = plane.d.dot(mesh_.positions[c] - p);
             // The exit edge joins c with the entry vertex on the other side of the plane.
             if (positive(sc) == positive(s_a)) {
                 w.va = b, w.sa = s_b;
-                w.e = (en + 1) % 3;
+                w.e = x.exit_bc;
             } else {
                 w.va = a, w.sa = s_a;
-                w.e = (en + 2) % 3;
+                w.e = x.exit_ca;
             }
             w.vb = c, w.sb = sc;
             w.t = tn;
@@ -265,6 +293,7 @@ public:
 private:
     const Mesh& mesh_;
     const MeshTopology& topo_;
+    const std::vector<Crossing>& crossings_;
     double longest_contour_;
 };
 
@@ -283,7 +312,8 @@ double longest_contour_bound(const Mesh& mesh) {
 SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, const Vec3& plane_normal,
                          double give_up_after) {
     SliceContour out;
-    Tracer tracer(mesh, topo, longest_contour_bound(mesh));
+    const std::vector<Crossing> across = crossings(mesh, topo);
+    Tracer tracer(mesh, topo, across, longest_contour_bound(mesh));
     std::vector<Walk> walks;
     const std::vector<Plane> planes{{plane_normal, topo.vertex_normals[v].cross(plane_normal)}};
     const auto best = tracer.shortest(v, planes, give_up_after, walks);
@@ -326,6 +356,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
     const double same_plane = std::cos(0.5 * M_PI / directions);
 
     const double longest_contour = longest_contour_bound(mesh);
+    const std::vector<Crossing> across = crossings(mesh, topo);
     std::atomic<long> bound_hits{0};
     std::atomic<long> total_steps{0};
     // Traces the vertices of `list` in parallel: every vertex over its guide planes when
@@ -340,7 +371,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
                 cancelled = true;
                 return;
             }
-            Tracer tracer(mesh, topo, longest_contour);
+            Tracer tracer(mesh, topo, across, longest_contour);
             std::vector<Walk> walks;
             std::vector<Plane> planes;
             long steps = 0;
