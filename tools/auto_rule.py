@@ -47,25 +47,33 @@ def load(path):
 
 
 def rule(r, trust_chamfer, min_matched, max_share, min_gain, min_thickness_gain=0.03,
-         disagreement_override=0.2, thickness_weight=1.0):
+         disagreement_override=0.2, thickness_weight=1.0, compare_when_tight=True):
     """The decision of choose_auto (transfer/auto_method.cpp) for one pair: the method whose
     accuracy counts ("guided" = the rigid alignment candidate picked by the skeleton).
-    min_thickness_gain None: no comparison below the matched share."""
+    min_thickness_gain None: no comparison below the matched share nor on a close fit."""
     rigid = "guided" if r["gain"] >= min_gain else "nearest"
     loose = r["chamfer"] > trust_chamfer
     if not r["skel_ok"]:
         return rigid
-    if r["matched"] < min_matched:
-        if min_thickness_gain is None or not loose or r["skel_share"] > max_share:
-            return rigid
+
+    def clearly_better():
         clearly = r["near_thickness"] - r["kept_thickness"] >= min_thickness_gain
         judged = (r["kept_share"] + thickness_weight * r["kept_thickness"]
                   <= r["near_share"] + thickness_weight * r["near_thickness"])
-        return "skeleton" if clearly and judged else rigid
+        return clearly and judged
+
+    if r["matched"] < min_matched:
+        if min_thickness_gain is None or not loose or r["skel_share"] > max_share:
+            return rigid
+        return "skeleton" if clearly_better() else rigid
     if r["skel_share"] > max_share:
         disagree = 0 <= r["agreement"] < disagreement_override
         return "skeleton" if loose and disagree else rigid
-    return "skeleton" if loose else rigid
+    if not loose:
+        if min_thickness_gain is None or not compare_when_tight:
+            return rigid
+        return "skeleton" if clearly_better() else rigid
+    return "skeleton"
 
 
 def table(rows, pick):

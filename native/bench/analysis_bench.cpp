@@ -20,6 +20,7 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -43,6 +44,9 @@ const Input& biped20k() {
     }();
     return in;
 }
+
+// The least of the repetitions: on a shared machine the load only ever adds time.
+double least(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 // The bits of the values, folded (FNV-1a), shown as a double counter (low 48 bits).
 double checksum(const std::vector<double>& values) {
@@ -73,7 +77,7 @@ void BM_AnalysisMsp20k(benchmark::State& state) {
     state.counters["steps"] = static_cast<double>(values.steps);
 }
 BENCHMARK(BM_AnalysisMsp20k)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+    ->ComputeStatistics("min", least)->ReportAggregatesOnly(true);
 
 void BM_AnalysisAgd20k(benchmark::State& state) {
     const Input& in = biped20k();
@@ -86,7 +90,7 @@ void BM_AnalysisAgd20k(benchmark::State& state) {
     state.counters["checksum"] = checksum(agd);
 }
 BENCHMARK(BM_AnalysisAgd20k)->Arg(48)->Unit(benchmark::kMillisecond)->Repetitions(5)
-    ->ReportAggregatesOnly(true);
+    ->ComputeStatistics("min", least)->ReportAggregatesOnly(true);
 
 }  // namespace
 }  // namespace segtransfer

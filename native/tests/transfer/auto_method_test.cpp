@@ -112,7 +112,7 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     thinner.thickness_distance = rigid.thickness_distance - 2 * o.min_thickness_gain;
     c = choose_auto(rigid, thinner, o, 1.0);
     EXPECT_EQ(c.method, "skeleton");
-    EXPECT_NE(c.reason.find("nearer part thicknesses"), std::string::npos) << c.reason;
+    EXPECT_NE(c.reason.find("clearly nearer"), std::string::npos) << c.reason;
     AutoOptions refuse = o;
     refuse.compare_below_matched = false;
     EXPECT_EQ(choose_auto(rigid, thinner, refuse, 1.0).method, "nearest");
@@ -132,6 +132,29 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
               close_rigid.thickness_distance);
     EXPECT_EQ(choose_auto(close_rigid, far_areas, o, 1.0).method, "nearest");
     EXPECT_EQ(choose_auto(close_rigid, far_areas, o, 10.0).method, "skeleton");
+
+    // On a close rigid fit a plausible skeleton result wins by the same test: thicknesses
+    // clearly nearer, areas + thicknesses no farther (a body in another pose can fit closely).
+    AutoCandidate tight_rigid = candidate(0.3, tight);
+    tight_rigid.thickness_distance = 0.3;
+    AutoCandidate matched_thinner = thinner;
+    matched_thinner.matched_share = 1.0;
+    c = choose_auto(tight_rigid, matched_thinner, o, 1.0);
+    EXPECT_EQ(c.method, "skeleton");
+    EXPECT_NE(c.reason.find("fits closely"), std::string::npos) << c.reason;
+    EXPECT_NE(c.reason.find("clearly nearer"), std::string::npos) << c.reason;
+    AutoOptions tight_decides = o;
+    tight_decides.compare_when_tight = false;
+    EXPECT_EQ(choose_auto(tight_rigid, matched_thinner, tight_decides, 1.0).method, "nearest");
+    AutoCandidate matched_slightly = slightly;
+    matched_slightly.matched_share = 1.0;
+    c = choose_auto(tight_rigid, matched_slightly, o, 1.0);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("not clearly better"), std::string::npos) << c.reason;
+    AutoCandidate implausible = matched_thinner;
+    implausible.share_distance = o.max_share_distance + 0.01;
+    EXPECT_EQ(choose_auto(tight_rigid, implausible, o, 10.0).method, "nearest");
+    EXPECT_EQ(choose_auto(tight_rigid, thinner, o, 1.0).method, "nearest");  // few nodes matched
 
     // With several realizations the nearest one's part areas judge whether the chain can be
     // trusted here (the kept one was chosen by areas and thicknesses together).

@@ -27,13 +27,15 @@ struct AutoOptions {
     double disagreement_override = 0.2;  //!< when the rigid and skeleton results agree on less than this share of the area and the rigid fit is loose, one of them is badly wrong and the skeleton result is kept even if its part areas are far from the source's (0 = never)
     double max_part_ratio = 3.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
     bool compare_below_matched = true;  //!< a skeleton result below min_matched_share is still kept, on a loose rigid fit with plausible part areas, when its part thicknesses are nearer the source's than the rigid result's by at least min_thickness_gain and its part areas + thickness_weight x thicknesses are no farther (false: refused outright)
-    double min_thickness_gain = 0.03;  //!< see compare_below_matched (ln units, thickness.h)
+    double min_thickness_gain = 0.03;  //!< see compare_below_matched and compare_when_tight (ln units, thickness.h)
+    bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (matched share and part areas as above) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
                                                 min_agreement_gain, disagreement_override,
                                                 max_part_ratio, compare_below_matched,
-                                                min_thickness_gain, guide_needs_nearer_parts)
+                                                min_thickness_gain, guide_needs_nearer_parts,
+                                                compare_when_tight)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
