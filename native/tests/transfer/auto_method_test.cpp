@@ -371,3 +371,52 @@ TEST(SkeletonSecondOpinion, TheThicknessWeightDecidesBetweenAreasAndThicknesses)
     EXPECT_EQ(choose_realization({{false, 0.0, 0.0}}, 1.0), -1);
     EXPECT_EQ(choose_realization({}, 1.0), -1);
 }
+
+TEST(AutoMethod, AFailedRealizationIsRecordedAsNullAndWarnedAbout) {
+    // Four realizations, the third failed; the second is kept.
+    const nlohmann::json matched = {{"target_nodes", 20}, {"target_nodes_matched", 15},
+                                    {"log10_leaf_cost", -12.5}};
+    const nlohmann::json no_nodes = {{"target_nodes", 0}};
+    std::vector<RealizationRecord> runs = {
+        {"first", "", {true, 0.2, 0.1}, &matched},
+        {"second", "", {true, 0.1, 0.05}, &no_nodes},
+        {"first source, second target", "no skeleton node pair below t_in", {false, 1.0, 0.0}, &matched},
+        {"second source, first target", "", {true, 0.3, 0.2}, nullptr}};
+    ASSERT_EQ(choose_realization({runs[0].score, runs[1].score, runs[2].score, runs[3].score}, 1.0), 1);
+    const nlohmann::json null;
+    std::vector<std::vector<nlohmann::json>> pairwise = {{1.0, 0.8, null, 0.5},
+                                                         {0.8, 1.0, null, 0.6},
+                                                         {null, null, null, null},
+                                                         {0.5, 0.6, null, 1.0}};
+    Report report;
+    const nlohmann::json r = second_opinion_record(runs, 1, pairwise, report);
+    EXPECT_EQ(r.at("chosen"), "second");
+    EXPECT_EQ(r.at("realizations").size(), 4u);
+    EXPECT_EQ(r.at("agreement"), nlohmann::json(pairwise[1]));
+    EXPECT_EQ(r.at("pairwise_agreement").size(), 4u);
+    EXPECT_DOUBLE_EQ(r.at("share_distance")[0].get<double>(), 0.2);
+    EXPECT_DOUBLE_EQ(r.at("thickness_distance")[1].get<double>(), 0.05);
+    EXPECT_TRUE(r.at("share_distance")[2].is_null());
+    EXPECT_TRUE(r.at("thickness_distance")[2].is_null());
+    EXPECT_DOUBLE_EQ(r.at("matched_share")[0].get<double>(), 0.75);
+    EXPECT_TRUE(r.at("matched_share")[1].is_null());  // no nodes
+    EXPECT_TRUE(r.at("matched_share")[2].is_null());  // failed: its record is not read
+    EXPECT_TRUE(r.at("matched_share")[3].is_null());  // no record
+    EXPECT_DOUBLE_EQ(r.at("log10_leaf_cost")[0].get<double>(), -12.5);
+    EXPECT_TRUE(r.at("log10_leaf_cost")[1].is_null());
+    ASSERT_TRUE(report.has("skeleton_realization_failed"));
+    int failed = 0;
+    for (const Warning& w : report.warnings())
+        if (w.code == "skeleton_realization_failed") {
+            ++failed;
+            EXPECT_NE(w.message.find("'first source, second target'"), std::string::npos) << w.message;
+            EXPECT_NE(w.message.find("no skeleton node pair below t_in"), std::string::npos) << w.message;
+        }
+    EXPECT_EQ(failed, 1);
+
+    // None failed: no warning; all failed: nothing to keep (the pipeline rethrows the first error).
+    Report quiet;
+    second_opinion_record({runs[0], runs[1]}, 0, {{1.0, 0.8}, {0.8, 1.0}}, quiet);
+    EXPECT_FALSE(quiet.has("skeleton_realization_failed"));
+    EXPECT_EQ(choose_realization({runs[2].score, runs[2].score}, 1.0), -1);
+}

@@ -147,6 +147,49 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                             number(areas) + " from the source's" + nearest_realization + ")"};
 }
 
+double matched_share_of(const nlohmann::json& skeleton_transfer) {
+    const double nodes = skeleton_transfer.value("target_nodes", 0.0);
+    return nodes > 0 ? skeleton_transfer.value("target_nodes_matched", 0.0) / nodes : -1.0;
+}
+
+nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& realizations, int k,
+                                     const std::vector<std::vector<nlohmann::json>>& pairwise,
+                                     Report& report) {
+    nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
+                   thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
+                   leaf_costs = nlohmann::json::array();
+    for (const RealizationRecord& r : realizations) {
+        // each realization's correspondence, as its own report has it (for the record: which
+        // signals would tell the realizations apart)
+        const nlohmann::json* st = r.correspondence;
+        const bool has = r.score.ok && st && st->is_object();
+        const double share = has ? matched_share_of(*st) : -1.0;
+        matched.push_back(share >= 0 ? nlohmann::json(share) : nlohmann::json());
+        leaf_costs.push_back(has && st->contains("log10_leaf_cost") ? (*st)["log10_leaf_cost"]
+                                                                    : nlohmann::json());
+        distances.push_back(r.score.ok ? nlohmann::json(r.score.share_distance) : nlohmann::json());
+        thicknesses.push_back(r.score.ok ? nlohmann::json(r.score.thickness_distance)
+                                         : nlohmann::json());
+        names.push_back(r.name);
+        if (!r.score.ok)
+            report.warn("skeleton_realization_failed",
+                        "the skeleton chain's realization '" + r.name +
+                            "' (source and target vertex numbering) failed (" + r.error +
+                            "); another decided",
+                        "target");
+    }
+    const bool kept = k >= 0 && k < static_cast<int>(realizations.size());
+    return {{"chosen", kept ? realizations[k].name : std::string()},
+            {"realizations", names},
+            {"share_distance", distances},
+            {"thickness_distance", thicknesses},
+            {"agreement", kept && k < static_cast<int>(pairwise.size()) ? nlohmann::json(pairwise[k])
+                                                                        : nlohmann::json()},
+            {"matched_share", matched},
+            {"log10_leaf_cost", leaf_costs},
+            {"pairwise_agreement", pairwise}};
+}
+
 nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_shares,
                                   const std::vector<int>& rigid_labels, std::vector<int>& labels,
                                   const AutoOptions& options) {

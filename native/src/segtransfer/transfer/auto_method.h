@@ -7,6 +7,7 @@
 //! correspondence matched, and how far each result's part areas are from the source's.
 
 #include "segtransfer/core/mesh.h"
+#include "segtransfer/core/report.h"
 
 #include <nlohmann/json.hpp>
 
@@ -63,6 +64,27 @@ inline double judged_distance(double share_distance, double thickness_distance,
 //! The realization to keep: the first of the least share_distance + thickness_weight x
 //! thickness_distance among those that ran; -1 when none did.
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight);
+
+//! Share of the target's skeleton nodes the correspondence labelled directly, from the
+//! skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.
+double matched_share_of(const nlohmann::json& skeleton_transfer);
+
+//! One realization of the skeleton chain (skeleton_transfer.second_opinion), as recorded.
+struct RealizationRecord {
+    std::string name;        //!< e.g. "first source, second target"
+    std::string error;       //!< why it failed; empty when it did not
+    RealizationScore score;  //!< its part areas and thicknesses (score.ok: it did not fail)
+    const nlohmann::json* correspondence = nullptr;  //!< its report's data.skeleton_transfer, if any
+};
+
+//! The report record `skeleton_second_opinion` of the realizations: `chosen` (the name of
+//! realization k), `realizations`, per realization `share_distance`, `thickness_distance`,
+//! `matched_share` and `log10_leaf_cost` (null for a failed one or one without the value),
+//! `pairwise_agreement` (as given) and `agreement` (its row k). Each failed realization also
+//! gives a warning `skeleton_realization_failed` naming it and its error.
+nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& realizations, int k,
+                                     const std::vector<std::vector<nlohmann::json>>& pairwise,
+                                     Report& report);
 
 //! Whether a rigid alignment candidate replaces the best-fitting one when the skeleton result
 //! guides (AutoOptions::guide_rigid): it agrees with the skeleton result on more than

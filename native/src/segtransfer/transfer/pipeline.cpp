@@ -133,13 +133,6 @@ nlohmann::json load_preset(const std::string& name_or_path) {
 
 namespace {
 
-// Share of the target's skeleton nodes the correspondence labelled directly, from the
-// skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.
-double matched_share_of(const nlohmann::json& skeleton_transfer) {
-    const double nodes = skeleton_transfer.value("target_nodes", 0.0);
-    return nodes > 0 ? skeleton_transfer.value("target_nodes_matched", 0.0) / nodes : -1.0;
-}
-
 // Progress of a sub-task mapped onto [from, to] of the caller's.
 Progress sub_progress(const Progress& progress, double from, double to) {
     return Progress(
@@ -379,36 +372,15 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                 pairwise[i][j] = pairwise[j][i] =
                     label_agreement(target, runs[i].run.labels, runs[j].run.labels);
     }
-    nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
-                   thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
-                   leaf_costs = nlohmann::json::array();
+    std::vector<RealizationRecord> records;
     for (size_t i = 0; i < n; ++i) {
-        // each realization's correspondence, as its own report has it (for the record: which
-        // signals would tell the realizations apart)
+        if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
         const nlohmann::json& d = runs[i].report.data();
         const auto st = d.find("skeleton_transfer");
-        const bool has = !runs[i].error && st != d.end() && st->is_object();
-        const double share = has ? matched_share_of(*st) : -1.0;
-        matched.push_back(share >= 0 ? nlohmann::json(share) : nlohmann::json());
-        leaf_costs.push_back(has && st->contains("log10_leaf_cost") ? (*st)["log10_leaf_cost"]
-                                                                    : nlohmann::json());
-        if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
-        distances.push_back(runs[i].error ? nlohmann::json() : nlohmann::json(runs[i].run.share_distance));
-        thicknesses.push_back(runs[i].error ? nlohmann::json()
-                                            : nlohmann::json(runs[i].run.thickness_distance));
-        names.push_back(runs[i].pairing.name);
-        if (runs[i].error)
-            report.warn("skeleton_realization_failed",
-                        std::string("the skeleton chain's realization '") + runs[i].pairing.name +
-                            "' (source and target vertex numbering) failed (" + errors[i] +
-                            "); another decided",
-                        "target");
+        records.push_back({runs[i].pairing.name, errors[i], scores[i],
+                           st != d.end() ? &*st : nullptr});
     }
-    report.data()["skeleton_second_opinion"] = {
-        {"chosen", chosen.pairing.name}, {"realizations", names}, {"share_distance", distances},
-        {"thickness_distance", thicknesses}, {"agreement", pairwise[k]},
-        {"matched_share", matched}, {"log10_leaf_cost", leaf_costs},
-        {"pairwise_agreement", pairwise}};
+    report.data()["skeleton_second_opinion"] = second_opinion_record(records, k, pairwise, report);
     SkeletonRun out = std::move(runs[k].run);
     for (size_t i = 0; i < runs.size(); ++i) {
         if (runs[i].error) continue;
