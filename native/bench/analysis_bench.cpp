@@ -27,6 +27,8 @@
 
 namespace segtransfer {
 namespace {
+// (own names: the benchmarks may be compiled as one unit)
+namespace analysis_bench {
 
 struct Input {
     Mesh mesh;
@@ -92,5 +94,6 @@ void BM_AnalysisAgd20k(benchmark::State& state) {
 BENCHMARK(BM_AnalysisAgd20k)->Arg(48)->Unit(benchmark::kMillisecond)->Repetitions(5)
     ->ComputeStatistics("min", least)->ReportAggregatesOnly(true);
 
+}  // namespace analysis_bench
 }  // namespace
 }  // namespace segtransfer
