@@ -70,6 +70,30 @@ std::string number(double x) {
     return buffer;
 }
 
+// Whether the skeleton result measures clearly better than the rigid one: part thicknesses
+// (which tell a wing from a fuselage, an arm from the torso) nearer the source's by at least
+// min_thickness_gain, and areas and thicknesses together no farther; `why` says both.
+struct PartComparison {
+    bool better = false;
+    std::string why;
+};
+PartComparison compare_parts(const AutoCandidate& nearest, const AutoCandidate& skeleton,
+                             const AutoOptions& options, double thickness_weight) {
+    const double gain = nearest.thickness_distance - skeleton.thickness_distance;
+    const double judged_skeleton =
+        judged_distance(skeleton.share_distance, skeleton.thickness_distance, thickness_weight);
+    const double judged_rigid =
+        judged_distance(nearest.share_distance, nearest.thickness_distance, thickness_weight);
+    PartComparison c;
+    c.better = gain >= options.min_thickness_gain && judged_skeleton <= judged_rigid;
+    c.why = "part thicknesses " + number(skeleton.thickness_distance) +
+            " from the source's against the rigid result's " + number(nearest.thickness_distance) +
+            (c.better ? std::string() : ", needed " + number(options.min_thickness_gain) + " nearer") +
+            "; part areas and thicknesses together " + number(judged_skeleton) + " against " +
+            number(judged_rigid);
+    return c;
+}
+
 }  // namespace
 
 AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skeleton,
@@ -82,24 +106,6 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
     const double areas = several ? skeleton.least_share_distance : skeleton.share_distance;
     const std::string nearest_realization = several ? " in its nearest realization" : "";
     const std::string areas_text = number(areas) + nearest_realization;
-    // Whether the skeleton result measures clearly better than the rigid one: part thicknesses
-    // (which tell a wing from a fuselage, an arm from the torso) nearer the source's by at least
-    // min_thickness_gain, and areas and thicknesses together no farther; `why` says both.
-    std::string why;
-    auto clearly_better = [&] {
-        const double gain = nearest.thickness_distance - skeleton.thickness_distance;
-        const double judged_skeleton = judged_distance(
-            skeleton.share_distance, skeleton.thickness_distance, thickness_weight);
-        const double judged_rigid =
-            judged_distance(nearest.share_distance, nearest.thickness_distance, thickness_weight);
-        const bool better = gain >= options.min_thickness_gain && judged_skeleton <= judged_rigid;
-        why = "part thicknesses " + number(skeleton.thickness_distance) +
-              " from the source's against the rigid result's " + number(nearest.thickness_distance) +
-              (better ? std::string() : ", needed " + number(options.min_thickness_gain) + " nearer") +
-              "; part areas and thicknesses together " + number(judged_skeleton) + " against " +
-              number(judged_rigid);
-        return better;
-    };
     if (skeleton.matched_share < options.min_matched_share) {
         const std::string few = "the skeleton correspondence labelled only " +
                                 number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
@@ -108,13 +114,14 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
             return {"nearest", few};
         // Little of the target was explained by the correspondence: the skeleton result must show
         // clearly better parts than the rigid one.
-        if (clearly_better())
+        const PartComparison parts = compare_parts(nearest, skeleton, options, thickness_weight);
+        if (parts.better)
             return {"skeleton", few + ", but the rigid alignment is loose (chamfer " +
                                     number(nearest.chamfer) +
                                     ") and the skeleton result measures clearly nearer the source (" +
-                                    why + ")"};
+                                    parts.why + ")"};
         return {"nearest", few + ", and the skeleton result is not clearly better than the rigid one (" +
-                               why + ")"};
+                               parts.why + ")"};
     }
     if (areas > options.max_share_distance) {
         if (loose && skeleton.agreement >= 0 && skeleton.agreement < options.disagreement_override)
@@ -133,12 +140,13 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
         // A close overall fit can still hold misplaced parts (a body in another pose): a
         // plausible skeleton result that measures clearly nearer the source's parts wins.
         if (!options.compare_when_tight) return {"nearest", close};
-        if (clearly_better())
+        const PartComparison parts = compare_parts(nearest, skeleton, options, thickness_weight);
+        if (parts.better)
             return {"skeleton", close + ", but the skeleton result is plausible (" +
                                     number(100 * skeleton.matched_share) +
                                     "% of nodes matched, part areas " + areas_text +
-                                    ") and measures clearly nearer the source (" + why + ")"};
-        return {"nearest", close + " and the skeleton result is not clearly better (" + why + ")"};
+                                    ") and measures clearly nearer the source (" + parts.why + ")"};
+        return {"nearest", close + " and the skeleton result is not clearly better (" + parts.why + ")"};
     }
     return {"skeleton", "the rigid alignment is loose (chamfer " + number(nearest.chamfer) + " > " +
                             number(options.trust_chamfer) +
