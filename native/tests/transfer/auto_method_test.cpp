@@ -360,6 +360,36 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
     }
 }
 
+TEST(SkeletonSecondOpinion, WithPieceRepairTheReportListsEveryChangeAndItsGain) {
+    // skeleton_transfer.repair_pieces: off, no record; on, a record of the kept realization whose
+    // every change lowered the judged distance by at least min_gain; on with a min_gain no
+    // change can reach, the labels of the run without it.
+    const PosedPair pair = posed_pair();
+    auto run = [&](bool repair, double min_gain) {
+        TransferOptions o;
+        o.method = "skeleton";
+        o.skeleton_transfer.repair_pieces = repair;
+        o.skeleton_transfer.pieces.min_gain = min_gain;
+        o.skeleton_transfer.pieces.swaps = true;
+        Report report;
+        auto results =
+            transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
+        EXPECT_TRUE(results[0].ok) << results[0].error;
+        return results[0];
+    };
+    const TargetResult off = run(false, 0.02), on = run(true, 0.001), never = run(true, 1e9);
+    EXPECT_FALSE(off.report.data().contains("piece_repair"));
+    ASSERT_TRUE(on.report.data().contains("piece_repair"));
+    for (const auto& change : on.report.data().at("piece_repair")) {
+        EXPECT_LE(change.at("judged_after").get<double>(),
+                  change.at("judged_before").get<double>() - 0.001);
+        EXPECT_NE(change.at("from"), change.at("to"));
+    }
+    EXPECT_TRUE(never.report.data().at("piece_repair").empty());
+    EXPECT_EQ(never.labels, off.labels);
+    EXPECT_TRUE(on.report.seconds().count("piece_repair"));
+}
+
 TEST(SkeletonSecondOpinion, TheThicknessWeightDecidesBetweenAreasAndThicknesses) {
     const std::vector<RealizationScore> scores = {
         {true, 0.10, 0.50}, {true, 0.20, 0.10}, {false, 0.0, 0.0}, {true, 0.10, 0.50}};

@@ -2,6 +2,7 @@
 
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/options.h"
+#include "segtransfer/transfer/piece_counts.h"
 #include "segtransfer/transfer/proxy_path.h"
 #include "segtransfer/transfer/thickness.h"
 
@@ -191,6 +192,12 @@ private:
     std::vector<double> thickness_;  // per triangle of *body_
 };
 
+// A part for a report: its name, or its number when the labels have no names.
+nlohmann::json part_name(const Labels& labels, int v) {
+    if (v >= 0 && v < static_cast<int>(labels.names.size())) return labels.names[v];
+    return v;
+}
+
 // What went wrong, for a report; a cancellation is rethrown.
 std::string error_text(const std::exception_ptr& error) {
     try {
@@ -219,6 +226,7 @@ struct PreparedSource::Impl {
     std::vector<int> working_labels;      // per triangle of proxied.working()
     std::vector<int> node_labels;         // source skeleton node -> majority part (of proxied.working())
     AreaShares shares;                    // part -> share of the source's area
+    std::map<int, int> piece_counts;      // part -> counted pieces (piece_counts.h), on the source
     ThicknessProfile thickness;           // part -> relative thickness (on the same body)
     // With skeleton_transfer.second_opinion: the source analysed on the other vertex numbering
     // (analysis.canonical_order flipped) and its skeleton nodes' parts.
@@ -277,20 +285,46 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                                                                  const TargetBody* body,
                                                                  const Progress& progress,
                                                                  Report& report) const {
-    const bool two = options.skeleton_transfer.second_opinion;
+    const SkeletonTransferOptions& so = options.skeleton_transfer;
+    const bool two = so.second_opinion;
     std::optional<TargetBody> own;
     if (!body && two) body = &own.emplace(target, options.proxy, report);
-    auto judge_run = [&](SkeletonRun& run) {
+    std::optional<MeshEdges> edges;  // for the piece counts
+    if (body && two && so.repair_pieces) edges = build_mesh_edges(target);
+    // A realization's labels, their pieces repaired (with the second opinion), judged.
+    const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
+    auto judge_run = [&](SkeletonRun& run, const Skeleton& skeleton, Report& run_report) {
+        if (edges) {
+            StageTimer timer(run_report, "piece_repair");
+            const auto judged = [&](const std::vector<int>& candidate) {
+                const RealizationScore s = judge(*body, candidate);
+                return judged_distance(s.share_distance, s.thickness_distance, so.thickness_weight);
+            };
+            // The candidate pieces are split by the links of the target's skeleton (on the
+            // input's triangles when a proxy was analysed).
+            const std::vector<int> links = input_labels(t, triangle_links(t.working(), skeleton));
+            const std::vector<PieceMove> moves =
+                repair_piece_counts(target, *edges, run.labels, links, piece_counts, shares, judged,
+                                    so.pieces);
+            nlohmann::json record = nlohmann::json::array();
+            for (const PieceMove& m : moves)
+                record.push_back({{"from", part_name(labels, m.from)},
+                                  {"to", part_name(labels, m.to)},
+                                  {"area_share", m.area_share},
+                                  {"swap", m.swap},
+                                  {"judged_before", m.before},
+                                  {"judged_after", m.after}});
+            run_report.data()["piece_repair"] = record;
+        }
         const RealizationScore score = judge(*body, run.labels);
         run.share_distance = score.share_distance;
         run.thickness_distance = score.thickness_distance;
     };
-    const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
     if (!two) {
         const AnalysedMesh analysis =
             analyse_mesh(t.working(), analysis_options(false), options.skeleton, progress, report);
         SkeletonRun run{transfer_on(t, false, analysis, progress, report)};
-        if (body) judge_run(run);
+        if (body) judge_run(run, analysis.skeleton, report);
         return run;
     }
     // The target analysed on both numberings at once, each with its own report (the analysis
@@ -343,7 +377,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         try {
             r.run.labels = transfer_on(t, r.pairing.source == 1, analysis.mesh,
                                        label_progress.part(k), r.report);
-            judge_run(r.run);
+            judge_run(r.run, analysis.mesh.skeleton, r.report);
         } catch (...) {
             r.error = std::current_exception();
         }
@@ -557,6 +591,9 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     }
     impl_->triangle_labels = tri_labels;
     if (options.method != "nearest") {
+        if (options.skeleton_transfer.repair_pieces)
+            impl_->piece_counts = part_piece_counts(source, build_mesh_edges(source), tri_labels,
+                                                    options.skeleton_transfer.pieces.min_share);
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
