@@ -1,3 +1,4 @@
+#include "segtransfer/mesh/intake.h"
 #include "segtransfer/transfer/auto_method.h"
 #include "segtransfer/transfer/piece_counts.h"
 
@@ -10,22 +11,20 @@ using namespace segtransfer;
 namespace {
 
 // A strip of `columns` unit squares in the xy plane, two triangles each (triangles 2c, 2c + 1
-// are column c).
+// are column c), through intake.
 Mesh strip(int columns) {
-    Mesh m;
+    PolygonSoup soup;
     for (int c = 0; c <= columns; ++c) {
-        m.positions.emplace_back(c, 0, 0);
-        m.positions.emplace_back(c, 1, 0);
+        soup.positions.emplace_back(c, 0, 0);
+        soup.positions.emplace_back(c, 1, 0);
     }
     for (int c = 0; c < columns; ++c) {
         const int a = 2 * c, b = 2 * c + 1, d = 2 * c + 2, e = 2 * c + 3;
-        m.triangles.push_back({a, d, e});
-        m.triangles.push_back({a, e, b});
+        soup.indices.insert(soup.indices.end(), {a, d, e, a, e, b});
+        soup.sizes.insert(soup.sizes.end(), {3, 3});
     }
-    m.triangle_polygon.resize(m.triangles.size());
-    for (size_t t = 0; t < m.triangles.size(); ++t) m.triangle_polygon[t] = static_cast<int>(t);
-    m.polygon_count = m.triangle_count();
-    return m;
+    Report report;
+    return intake_polygons(soup, IntakeOptions{}, report);
 }
 
 // Per-triangle labels from one label per column.

@@ -103,7 +103,7 @@ std::vector<int> triangle_links(const Mesh& mesh, const Skeleton& skeleton) {
 std::vector<PieceMove> repair_piece_counts(
     const Mesh& mesh, const MeshEdges& edges, std::vector<int>& triangle_labels,
     const std::vector<int>& triangle_regions, const std::map<int, int>& source_counts,
-    const std::map<int, double>& source_shares,
+    const AreaShares& source_shares,
     const std::function<double(const std::vector<int>&)>& distance, const PieceRepairOptions& options) {
     const std::vector<double> areas = triangle_areas(mesh);
     const double total = total_of(areas);
@@ -128,9 +128,7 @@ std::vector<PieceMove> repair_piece_counts(
         const auto part_of = [&](int c) { return triangle_labels[members[c].front()]; };
         // Part areas (shares of the whole) now, and how far a part's would be from the
         // source's after gaining `gain` (negative: losing).
-        std::map<int, double> shares;
-        for (size_t t = 0; t < triangle_labels.size(); ++t)
-            if (triangle_labels[t] >= 0) shares[triangle_labels[t]] += areas[t] / total;
+        const AreaShares shares = part_area_shares(mesh, triangle_labels);
         const auto off = [&](int part, double gain) {
             const auto now = shares.find(part);
             const auto source = source_shares.find(part);

@@ -9,6 +9,7 @@
 #include "segtransfer/core/mesh.h"
 #include "segtransfer/eval/metrics.h"
 #include "segtransfer/skeleton/skeleton.h"
+#include "segtransfer/transfer/auto_method.h"
 
 #include <nlohmann/json.hpp>
 
@@ -62,7 +63,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PieceRepairOptions, min_share, m
 std::vector<PieceMove> repair_piece_counts(
     const Mesh& mesh, const MeshEdges& edges, std::vector<int>& triangle_labels,
     const std::vector<int>& triangle_regions, const std::map<int, int>& source_counts,
-    const std::map<int, double>& source_shares, const std::function<double(const std::vector<int>&)>& distance,
+    const AreaShares& source_shares, const std::function<double(const std::vector<int>&)>& distance,
     const PieceRepairOptions& options);
 
 }  // namespace segtransfer

@@ -291,18 +291,16 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     if (!body && two) body = &own.emplace(target, options.proxy, report);
     std::optional<MeshEdges> edges;  // for the piece counts
     if (body && two && so.repair_pieces) edges = build_mesh_edges(target);
-    // A realization's labels, their pieces repaired (with the second opinion), judged.
+    // A realization's labels, their pieces repaired (with the second opinion; `links`: its
+    // target analysis' triangle_links), judged.
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
-    auto judge_run = [&](SkeletonRun& run, const Skeleton& skeleton, Report& run_report) {
+    auto judge_run = [&](SkeletonRun& run, const std::vector<int>& links, Report& run_report) {
         if (edges) {
             StageTimer timer(run_report, "piece_repair");
             const auto judged = [&](const std::vector<int>& candidate) {
                 const RealizationScore s = judge(*body, candidate);
                 return judged_distance(s.share_distance, s.thickness_distance, so.thickness_weight);
             };
-            // The candidate pieces are split by the links of the target's skeleton (on the
-            // input's triangles when a proxy was analysed).
-            const std::vector<int> links = input_labels(t, triangle_links(t.working(), skeleton));
             const std::vector<PieceMove> moves =
                 repair_piece_counts(target, *edges, run.labels, links, piece_counts, shares, judged,
                                     so.pieces);
@@ -324,7 +322,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         const AnalysedMesh analysis =
             analyse_mesh(t.working(), analysis_options(false), options.skeleton, progress, report);
         SkeletonRun run{transfer_on(t, false, analysis, progress, report)};
-        if (body) judge_run(run, analysis.skeleton, report);
+        if (body) judge_run(run, {}, report);  // no piece repair without the second opinion
         return run;
     }
     // The target analysed on both numberings at once, each with its own report (the analysis
@@ -345,6 +343,13 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         }
     };
     tbb::parallel_invoke([&] { analyse(0); }, [&] { analyse(1); });
+    // For the piece repair: each analysis' skeleton links per triangle of the input (mapped
+    // from the proxy's when one was analysed), shared by the realizations on it.
+    std::vector<int> links[2];
+    if (edges)
+        for (int k = 0; k < 2; ++k)
+            if (!analyses[k].error)
+                links[k] = input_labels(t, triangle_links(t.working(), analyses[k].mesh.skeleton));
     // The realizations: (source numbering, target numbering) = (first, first), (second,
     // second) and, with cross_realizations, the two mixed pairs, which cost a correspondence
     // and a labelling each but no analysis.
@@ -377,7 +382,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         try {
             r.run.labels = transfer_on(t, r.pairing.source == 1, analysis.mesh,
                                        label_progress.part(k), r.report);
-            judge_run(r.run, analysis.mesh.skeleton, r.report);
+            judge_run(r.run, links[r.pairing.target], r.report);
         } catch (...) {
             r.error = std::current_exception();
         }
