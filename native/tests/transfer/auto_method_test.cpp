@@ -274,12 +274,15 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
     const fixtures::Shape& source_shape = pair.source_shape;
     const Mesh& source = pair.source;
     const Mesh& posed = pair.posed;
-    auto run = [&](bool second_opinion, bool flipped, bool cross, double thickness_weight = 1.0) {
+    const double default_matched = SkeletonTransferOptions{}.matched_weight;
+    auto run = [&](bool second_opinion, bool flipped, bool cross, double thickness_weight = 1.0,
+                   double matched_weight = SkeletonTransferOptions{}.matched_weight) {
         TransferOptions o;
         o.method = "skeleton";
         o.skeleton_transfer.second_opinion = second_opinion;
         o.skeleton_transfer.cross_realizations = cross;
         o.skeleton_transfer.thickness_weight = thickness_weight;
+        o.skeleton_transfer.matched_weight = matched_weight;
         o.analysis.canonical_order = flipped != o.analysis.canonical_order;
         Report report;
         auto results = transfer_labels(source, source_shape.labels, {&posed}, o, Progress(), report);
@@ -288,8 +291,9 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
     };
     const TargetResult first = run(false, false, false), second = run(false, true, false);
     const TargetResult both = run(true, false, false), four = run(true, false, true);
-    const TargetResult areas = run(true, false, true, 0.0), thick = run(true, false, true, 10.0);
-    ASSERT_TRUE(first.ok && second.ok && both.ok && four.ok && areas.ok && thick.ok);
+    const TargetResult areas = run(true, false, true, 0.0, 0.0), thick = run(true, false, true, 10.0);
+    const TargetResult matched = run(true, false, true, 1.0, 10.0);
+    ASSERT_TRUE(first.ok && second.ok && both.ok && four.ok && areas.ok && thick.ok && matched.ok);
     EXPECT_FALSE(first.report.data().contains("skeleton_second_opinion"));
     const auto source_triangle_labels = triangle_labels_from_polygons(source, source_shape.labels.ids);
     const auto source_shares = part_area_shares(source, source_triangle_labels);
@@ -327,19 +331,27 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
                                                         mixed(true)};
     const std::vector<std::string> names = {"first", "second", "first source, second target",
                                             "second source, first target"};
-    for (const TargetResult* r : {&both, &four, &areas, &thick}) {
+    for (const TargetResult* r : {&both, &four, &areas, &thick, &matched}) {
         const auto& d = r->report.data().at("skeleton_second_opinion");
         const std::vector<double> distance = d.at("share_distance"), thickness = d.at("thickness_distance");
+        const std::vector<double> shares = d.at("matched_share");
         const size_t n = r == &both ? 2 : 4;
         const double weight = r == &areas ? 0.0 : r == &thick ? 10.0 : 1.0;
+        const double matched_weight = r == &areas ? 0.0 : r == &matched ? 10.0 : default_matched;
         ASSERT_EQ(distance.size(), n);
         ASSERT_EQ(thickness.size(), n);
+        ASSERT_EQ(shares.size(), n);
         EXPECT_EQ(d.at("realizations").size(), n);
+        auto judged = [&](size_t i) {
+            return distance[i] + weight * thickness[i] - matched_weight * shares[i];
+        };
         size_t best = 0;
         for (size_t i = 0; i < n; ++i) {
             EXPECT_NEAR(distance[i], distance_of(realizations[i]), 1e-9) << names[i];
             EXPECT_NEAR(thickness[i], thickness_of(realizations[i]), 1e-9) << names[i];
-            if (distance[i] + weight * thickness[i] < distance[best] + weight * thickness[best]) best = i;
+            EXPECT_GT(shares[i], 0.0) << names[i];
+            EXPECT_LE(shares[i], 1.0) << names[i];
+            if (judged(i) < judged(best)) best = i;
         }
         EXPECT_EQ(d.at("chosen"), names[best]);
         EXPECT_EQ(r->labels, realizations[best]);
@@ -400,6 +412,21 @@ TEST(SkeletonSecondOpinion, TheThicknessWeightDecidesBetweenAreasAndThicknesses)
     EXPECT_EQ(choose_realization({{false, 0.0, 0.0}, {true, 0.9, 0.9}}, 1.0), 1);  // failed ones never
     EXPECT_EQ(choose_realization({{false, 0.0, 0.0}}, 1.0), -1);
     EXPECT_EQ(choose_realization({}, 1.0), -1);
+}
+
+TEST(SkeletonSecondOpinion, TheMatchedShareTellsApartRealizationsWhosePartsMeasureAlike) {
+    // judged distances 0.30 and 0.32; the second matched 90 % of the target's nodes, the first 40 %
+    const std::vector<RealizationScore> scores = {{true, 0.20, 0.10, 0.4}, {true, 0.22, 0.10, 0.9}};
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.0), 0);   // judged distance only
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.3), 1);   // 0.30 - 0.12 against 0.32 - 0.27
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.03), 0);  // 0.288 against 0.293: the parts decide
+    // far apart in their parts, the matched share does not overrule them
+    EXPECT_EQ(choose_realization({{true, 0.10, 0.05, 0.3}, {true, 0.40, 0.30, 1.0}}, 1.0, 0.3), 0);
+    // an unknown share (-1) counts as none matched, a failed realization never counts
+    EXPECT_EQ(choose_realization({{true, 0.30, 0.0, -1.0}, {true, 0.31, 0.0, 0.2}}, 1.0, 0.3), 1);
+    EXPECT_EQ(choose_realization({{false, 0.0, 0.0, 1.0}, {true, 0.9, 0.9, 0.0}}, 1.0, 0.3), 1);
+    // the default in the options
+    EXPECT_DOUBLE_EQ(SkeletonTransferOptions{}.matched_weight, 0.3);
 }
 
 TEST(AutoMethod, AFailedRealizationIsRecordedAsNullAndWarnedAbout) {

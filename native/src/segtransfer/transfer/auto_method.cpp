@@ -31,13 +31,15 @@ double share_distance(const AreaShares& a, const AreaShares& b) {
     return 0.5 * d;
 }
 
-int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight) {
+int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
+                       double matched_weight) {
     int k = -1;
     double best = 0;
     for (size_t i = 0; i < scores.size(); ++i) {
         if (!scores[i].ok) continue;
         const double s =
-            judged_distance(scores[i].share_distance, scores[i].thickness_distance, thickness_weight);
+            judged_distance(scores[i].share_distance, scores[i].thickness_distance, thickness_weight) -
+            matched_weight * std::max(0.0, scores[i].matched_share);
         if (k < 0 || s < best) k = static_cast<int>(i), best = s;
     }
     return k;

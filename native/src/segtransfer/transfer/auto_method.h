@@ -52,6 +52,7 @@ struct RealizationScore {
     bool ok = false;                  //!< false: it failed and is not considered
     double share_distance = 1.0;      //!< part areas against the source's
     double thickness_distance = 0.0;  //!< part thicknesses against the source's (thickness.h)
+    double matched_share = -1.0;      //!< share of the target's skeleton nodes its correspondence labelled directly; -1: unknown
 };
 
 //! The distance by which results are compared with the source: part areas plus
@@ -62,8 +63,10 @@ inline double judged_distance(double share_distance, double thickness_distance,
 }
 
 //! The realization to keep: the first of the least share_distance + thickness_weight x
-//! thickness_distance among those that ran; -1 when none did.
-int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight);
+//! thickness_distance - matched_weight x matched_share (an unknown share counts as 0) among
+//! those that ran; -1 when none did.
+int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
+                       double matched_weight = 0.0);
 
 //! Share of the target's skeleton nodes the correspondence labelled directly, from the
 //! skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.

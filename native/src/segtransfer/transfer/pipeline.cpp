@@ -391,9 +391,16 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     for (size_t i = 0; i < runs.size(); ++i)
         if (runs[i].error) errors[i] = error_text(runs[i].error);  // rethrows a cancellation
     std::vector<RealizationScore> scores;
-    for (const Realization& r : runs)
-        scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance});
-    const int k = choose_realization(scores, options.skeleton_transfer.thickness_weight);
+    std::vector<const nlohmann::json*> correspondences;  // each run's data.skeleton_transfer
+    for (const Realization& r : runs) {
+        const nlohmann::json& d = r.report.data();
+        const auto st = d.find("skeleton_transfer");
+        correspondences.push_back(st != d.end() && st->is_object() ? &*st : nullptr);
+        scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
+                          correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
+    }
+    const int k =
+        choose_realization(scores, so.thickness_weight, so.matched_weight);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
     report.merge(analyses[chosen.pairing.target].report);
@@ -414,10 +421,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     std::vector<RealizationRecord> records;
     for (size_t i = 0; i < n; ++i) {
         if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
-        const nlohmann::json& d = runs[i].report.data();
-        const auto st = d.find("skeleton_transfer");
-        records.push_back({runs[i].pairing.name, errors[i], scores[i],
-                           st != d.end() ? &*st : nullptr});
+        records.push_back({runs[i].pairing.name, errors[i], scores[i], correspondences[i]});
     }
     report.data()["skeleton_second_opinion"] = second_opinion_record(records, k, pairwise, report);
     SkeletonRun out = std::move(runs[k].run);
