@@ -435,9 +435,10 @@ TEST(AutoMethod, AFailedRealizationIsRecordedAsNullAndWarnedAbout) {
                                     {"log10_leaf_cost", -12.5}};
     const nlohmann::json no_nodes = {{"target_nodes", 0}};
     std::vector<RealizationRecord> runs = {
-        {"first", "", {true, 0.2, 0.1}, &matched},
-        {"second", "", {true, 0.1, 0.05}, &no_nodes},
-        {"first source, second target", "no skeleton node pair below t_in", {false, 1.0, 0.0}, &matched},
+        {"first", "", {true, 0.2, 0.1, matched_share_of(matched)}, &matched},
+        {"second", "", {true, 0.1, 0.05, matched_share_of(no_nodes)}, &no_nodes},
+        {"first source, second target", "no skeleton node pair below t_in",
+         {false, 1.0, 0.0, matched_share_of(matched)}, &matched},
         {"second source, first target", "", {true, 0.3, 0.2}, nullptr}};
     ASSERT_EQ(choose_realization({runs[0].score, runs[1].score, runs[2].score, runs[3].score}, 1.0), 1);
     const nlohmann::json null;

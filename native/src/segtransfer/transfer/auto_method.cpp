@@ -8,8 +8,11 @@
 namespace segtransfer {
 
 AreaShares part_area_shares(const Mesh& mesh, const std::vector<int>& triangle_labels) {
+    return part_area_shares(triangle_areas(mesh), triangle_labels);
+}
+
+AreaShares part_area_shares(const std::vector<double>& areas, const std::vector<int>& triangle_labels) {
     AreaShares shares;
-    const auto areas = triangle_areas(mesh);
     double total = 0;
     for (size_t t = 0; t < areas.size() && t < triangle_labels.size(); ++t) {
         total += areas[t];
@@ -169,12 +172,13 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
                    thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
                    leaf_costs = nlohmann::json::array();
     for (const RealizationRecord& r : realizations) {
-        // each realization's correspondence, as its own report has it (for the record: which
-        // signals would tell the realizations apart)
+        matched.push_back(r.score.ok && r.score.matched_share >= 0
+                              ? nlohmann::json(r.score.matched_share)
+                              : nlohmann::json());
+        // the leaf cost of each realization's correspondence, as its own report has it (for
+        // the record: a signal that might tell the realizations apart)
         const nlohmann::json* st = r.correspondence;
         const bool has = r.score.ok && st && st->is_object();
-        const double share = has ? matched_share_of(*st) : -1.0;
-        matched.push_back(share >= 0 ? nlohmann::json(share) : nlohmann::json());
         leaf_costs.push_back(has && st->contains("log10_leaf_cost") ? (*st)["log10_leaf_cost"]
                                                                     : nlohmann::json());
         distances.push_back(r.score.ok ? nlohmann::json(r.score.share_distance) : nlohmann::json());

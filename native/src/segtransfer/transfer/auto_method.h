@@ -42,6 +42,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_
 //! values may be sparse, hence a map).
 using AreaShares = std::map<int, double>;
 AreaShares part_area_shares(const Mesh& mesh, const std::vector<int>& triangle_labels);
+//! The same from the triangles' areas (triangle_areas(mesh)) when they are at hand.
+AreaShares part_area_shares(const std::vector<double>& areas, const std::vector<int>& triangle_labels);
 
 //! Total variation distance between two share maps (0 = same areas, 1 = disjoint).
 double share_distance(const AreaShares& a, const AreaShares& b);
@@ -76,7 +78,7 @@ double matched_share_of(const nlohmann::json& skeleton_transfer);
 struct RealizationRecord {
     std::string name;        //!< e.g. "first source, second target"
     std::string error;       //!< why it failed; empty when it did not
-    RealizationScore score;  //!< its part areas and thicknesses (score.ok: it did not fail)
+    RealizationScore score;  //!< its part areas, thicknesses and matched share (score.ok: it did not fail)
     const nlohmann::json* correspondence = nullptr;  //!< its report's data.skeleton_transfer, if any
 };
 

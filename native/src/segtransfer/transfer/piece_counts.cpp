@@ -128,7 +128,7 @@ std::vector<PieceMove> repair_piece_counts(
         const auto part_of = [&](int c) { return triangle_labels[members[c].front()]; };
         // Part areas (shares of the whole) now, and how far a part's would be from the
         // source's after gaining `gain` (negative: losing).
-        const AreaShares shares = part_area_shares(mesh, triangle_labels);
+        const AreaShares shares = part_area_shares(areas, triangle_labels);
         const auto off = [&](int part, double gain) {
             const auto now = shares.find(part);
             const auto source = source_shares.find(part);

@@ -399,8 +399,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
                           correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
     }
-    const int k =
-        choose_realization(scores, so.thickness_weight, so.matched_weight);
+    const int k = choose_realization(scores, so.thickness_weight, so.matched_weight);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
     report.merge(analyses[chosen.pairing.target].report);
