@@ -1,4 +1,5 @@
 #include "fixtures/shapes.h"
+#include "segtransfer/core/errors.h"
 #include "segtransfer/eval/metrics.h"
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/transfer/auto_method.h"
@@ -369,6 +370,91 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
         EXPECT_GT(r->report.seconds("transfer"), first.report.seconds("transfer") * 0.5 * n / 2);
         // `auto` would also score each realization: skeleton did not keep them as alternatives.
         EXPECT_TRUE(r->alternatives.empty());
+    }
+}
+
+TEST(SkeletonSecondOpinion, DrawsArePairedWithinEachSpacing) {
+    auto names = [](int draws, bool cross) {
+        std::vector<std::string> out;
+        for (const RealizationPairing& p : realization_pairings(draws, cross))
+            out.push_back(std::to_string(p.source) + std::to_string(p.target) + " " + p.name);
+        return out;
+    };
+    using V = std::vector<std::string>;
+    EXPECT_EQ(names(1, true), (V{"00 first"}));
+    EXPECT_EQ(names(2, false), (V{"00 first", "11 second"}));
+    EXPECT_EQ(names(2, true), (V{"00 first", "11 second", "01 first source, second target",
+                                 "10 second source, first target"}));
+    EXPECT_EQ(names(3, true), (V{"00 first", "11 second", "01 first source, second target",
+                                 "10 second source, first target", "22 third"}));
+    EXPECT_EQ(names(4, true), (V{"00 first", "11 second", "01 first source, second target",
+                                 "10 second source, first target", "22 third", "33 fourth",
+                                 "23 third source, fourth target", "32 fourth source, third target"}));
+    EXPECT_EQ(names(4, false), (V{"00 first", "11 second", "22 third", "33 fourth"}));
+    EXPECT_EQ(realization_pairings(6, true).size(), 12u);
+    EXPECT_THROW(realization_pairings(0, true), InputError);
+    EXPECT_THROW(realization_pairings(7, true), InputError);
+}
+
+TEST(SkeletonSecondOpinion, FourDrawsAddBothNumberingsAtOneHopMore) {
+    // skeleton_transfer.draws = 4: the realizations of two draws, then the same four with the
+    // MSP traced one hop more widely spaced on both meshes (analysis.msp_skip_hops_offset + 1);
+    // the kept one is the least judged of all eight. Two draws are the defaults' run.
+    const PosedPair pair = posed_pair();
+    auto run = [&](int draws, bool second_opinion = true, int offset = 0) {
+        TransferOptions o;
+        o.method = "skeleton";
+        o.skeleton_transfer.second_opinion = second_opinion;
+        o.skeleton_transfer.draws = draws;
+        o.analysis.msp_skip_hops_offset = offset;
+        Report report;
+        auto results =
+            transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
+        EXPECT_TRUE(results[0].ok) << results[0].error;
+        return results[0];
+    };
+    const TargetResult two = run(2), four = run(4), third = run(1, false, 1);
+    const TargetResult first = run(1, false, 0);
+    const auto& d2 = two.report.data().at("skeleton_second_opinion");
+    const auto& d4 = four.report.data().at("skeleton_second_opinion");
+    ASSERT_EQ(d2.at("realizations").size(), 4u);
+    ASSERT_EQ(d4.at("realizations").size(), 8u);
+    const std::vector<std::string> names = d4.at("realizations");
+    EXPECT_EQ(names[4], "third");
+    EXPECT_EQ(names[7], "fourth source, third target");
+    const std::vector<double> sd = d4.at("share_distance"), td = d4.at("thickness_distance"),
+                              ms = d4.at("matched_share");
+    const std::vector<double> sd2 = d2.at("share_distance");
+    for (size_t i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(sd[i], sd2[i]) << names[i];
+    // The third draw is the target and the source analysed one hop more widely spaced: a
+    // one-analysis run with that offset gives its labels and its part areas.
+    EXPECT_FALSE(first.report.data().contains("skeleton_second_opinion"));
+    const double third_distance = share_distance(
+        part_area_shares(pair.posed, triangle_labels_from_polygons(pair.posed, third.labels)),
+        part_area_shares(pair.source,
+                         triangle_labels_from_polygons(pair.source, pair.source_shape.labels.ids)));
+    EXPECT_NEAR(sd[4], third_distance, 1e-9);
+    EXPECT_NE(third.report.counters().at("analysis.msp_traced_vertices"),
+              first.report.counters().at("analysis.msp_traced_vertices"));
+    const SkeletonTransferOptions so;
+    size_t best = 0;
+    auto judged = [&](size_t i) { return sd[i] + so.thickness_weight * td[i] - so.matched_weight * ms[i]; };
+    for (size_t i = 0; i < 8; ++i)
+        if (judged(i) < judged(best)) best = i;
+    EXPECT_EQ(d4.at("chosen"), names[best]);
+    if (best == 4) EXPECT_EQ(four.labels, third.labels);
+    // Too few or too many draws are refused with the option's name.
+    for (int bad : {1, 7}) {
+        TransferOptions o;
+        o.method = "skeleton";
+        o.skeleton_transfer.draws = bad;
+        Report report;
+        try {
+            transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
+            ADD_FAILURE() << "draws " << bad << " accepted";
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("skeleton_transfer.draws"), std::string::npos);
+        }
     }
 }
 

@@ -34,7 +34,8 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
                         " vertices have no normal (isolated, or only in zero-area faces)",
                     "mesh");
     progress.report(0.0, "MSP");
-    const int hops = msp_skip_hops_for(mesh.vertex_count(), options.msp_skip_hops);
+    const int hops = std::max(
+        0, msp_skip_hops_for(mesh.vertex_count(), options.msp_skip_hops) + options.msp_skip_hops_offset);
     {
         StageTimer timer(report, "analysis.msp");
         MspValues msp = compute_msp(mesh, topo, options.slice_directions, progress, report, hops,

@@ -21,11 +21,13 @@ struct AnalysisOptions {
     double gradient_radius = 0.02; //!< MSP gradient neighbourhood radius / bounding-box diagonal (3.2)
     int agd_samples = 48;          //!< AGD geodesic sources (farthest-point sampled); 0 = exact
     int msp_skip_hops = -1;        //!< MSP traced over all slice_directions at vertices more than this many edges apart only (see msp_guided for the others); 0 = every vertex; -1 = by size (0 below 8k vertices, 1 below 60k, else 2)
+    int msp_skip_hops_offset = 0;  //!< added to the hops msp_skip_hops gives (by size or as set; the sum at least 0): the second opinion's later draws (skeleton_transfer.draws) trace more widely spaced vertices, a cheaper and different sample of the same surface
     bool msp_guided = false;       //!< with msp_skip_hops > 0, the vertices between the fully traced ones are traced too, over only the minimum slice planes of their ring neighbours already done (about 2 planes instead of slice_directions; all of them where none closes), instead of taking their traced neighbours' mean: closer to tracing every vertex, at about twice the MSP time of the mean (docs/stages/analysis.md)
     bool canonical_order = false;  //!< analyse (and extract the skeleton) on the mesh numbered from an extremity along the surface (canonical_order.h): the result no longer depends on the vertex and face order of the file
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_directions, gradient_radius,
-                                                agd_samples, msp_skip_hops, msp_guided,
+                                                agd_samples, msp_skip_hops, msp_skip_hops_offset,
+                                                msp_guided,
                                                 canonical_order)
 
 //! Per-vertex functions of one mesh; every vector has one entry per mesh vertex.

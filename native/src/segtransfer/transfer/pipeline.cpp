@@ -7,7 +7,6 @@
 #include "segtransfer/transfer/thickness.h"
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -221,18 +220,15 @@ struct PreparedSource::Impl {
     TransferOptions options;
     std::unique_ptr<NearestSource> nearest_source;
     ProxiedMesh proxied;                  // `skeleton` and `auto` only: what is analysed
-    AnalysedMesh analysed;                // `skeleton` and `auto` only (of proxied.working())
+    // `skeleton` and `auto` only (of proxied.working()), per draw (one; with
+    // skeleton_transfer.second_opinion, skeleton_transfer.draws: analysis_options(k))
+    std::vector<AnalysedMesh> analysed;
     std::vector<int> triangle_labels;
     std::vector<int> working_labels;      // per triangle of proxied.working()
-    std::vector<int> node_labels;         // source skeleton node -> majority part (of proxied.working())
+    std::vector<std::vector<int>> node_labels;  // per draw: skeleton node -> majority part
     AreaShares shares;                    // part -> share of the source's area
     std::map<int, int> piece_counts;      // part -> counted pieces (piece_counts.h), on the source
     ThicknessProfile thickness;           // part -> relative thickness (on the same body)
-    // With skeleton_transfer.second_opinion: the source analysed on the other vertex numbering
-    // (analysis.canonical_order flipped) and its skeleton nodes' parts.
-    AnalysedMesh analysed_second;
-    std::vector<int> node_labels_second;
-
     // The skeleton chain's result and its part areas' and thicknesses' distances from the
     // source's (on the target's body; measured when a body is given or the second opinion needs
     // it, else 1 and 0).
@@ -245,10 +241,16 @@ struct PreparedSource::Impl {
         std::vector<std::pair<std::string, std::vector<int>>> realizations;
     };
 
-    // analysis options of one vertex numbering (`second`: canonical_order flipped)
-    AnalysisOptions analysis_options(bool second) const {
+    // Analyses of each mesh: one, or with the second opinion skeleton_transfer.draws.
+    int draw_count() const {
+        return options.skeleton_transfer.second_opinion ? options.skeleton_transfer.draws : 1;
+    }
+    // analysis options of draw k: the other vertex numbering (canonical_order flipped) when k
+    // is odd, the MSP traced k / 2 hops more widely spaced
+    AnalysisOptions analysis_options(int k) const {
         AnalysisOptions analysis = options.analysis;
-        if (second) analysis.canonical_order = !analysis.canonical_order;
+        if (k % 2 == 1) analysis.canonical_order = !analysis.canonical_order;
+        analysis.msp_skip_hops_offset += k / 2;
         return analysis;
     }
     // Part areas and thicknesses of per-triangle labels of a target, against the source's.
@@ -261,9 +263,9 @@ struct PreparedSource::Impl {
     // result whose part areas are nearer the source's.
     SkeletonRun skeleton(const Mesh& target, const TargetBody* body, const Progress& progress,
                          Report& report) const;
-    // The correspondence and labels of one realization: the source analysed on its first or
-    // second vertex numbering, the target as analysed (of target.working()).
-    std::vector<int> transfer_on(const ProxiedMesh& target, bool second_source,
+    // The correspondence and labels of one realization: the source's analysis of one draw,
+    // the target as analysed (of target.working()).
+    std::vector<int> transfer_on(const ProxiedMesh& target, int source_draw,
                                  const AnalysedMesh& target_analysis, const Progress& progress,
                                  Report& report) const;
     std::vector<int> automatic(const Mesh& target, const Progress& progress, TargetResult& result) const;
@@ -320,56 +322,51 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     };
     if (!two) {
         const AnalysedMesh analysis =
-            analyse_mesh(t.working(), analysis_options(false), options.skeleton, progress, report);
-        SkeletonRun run{transfer_on(t, false, analysis, progress, report)};
+            analyse_mesh(t.working(), analysis_options(0), options.skeleton, progress, report);
+        SkeletonRun run{transfer_on(t, 0, analysis, progress, report)};
         if (body) judge_run(run, {}, report);  // no piece repair without the second opinion
         return run;
     }
-    // The target analysed on both numberings at once, each with its own report (the analysis
-    // is most of the time: the first 90 % of the progress).
+    // The target analysed on every draw at once, each with its own report (the analysis is
+    // most of the time: the first 90 % of the progress).
+    const int draws = draw_count();
     struct Analysis {
         AnalysedMesh mesh;
         Report report;
         std::exception_ptr error;
-    } analyses[2];
+    };
+    std::vector<Analysis> analyses(draws);
     const Progress analysing = sub_progress(progress, 0.0, 0.9);
-    MeanProgress analysis_progress(analysing, 2);
-    auto analyse = [&](int k) {
+    MeanProgress analysis_progress(analysing, draws);
+    tbb::parallel_for(0, draws, [&](int k) {
         try {
-            analyses[k].mesh = analyse_mesh(t.working(), analysis_options(k == 1), options.skeleton,
+            analyses[k].mesh = analyse_mesh(t.working(), analysis_options(k), options.skeleton,
                                             analysis_progress.part(k), analyses[k].report);
         } catch (...) {
             analyses[k].error = std::current_exception();
         }
-    };
-    tbb::parallel_invoke([&] { analyse(0); }, [&] { analyse(1); });
+    });
     // For the piece repair: each analysis' skeleton links per triangle of the input (mapped
     // from the proxy's when one was analysed), shared by the realizations on it.
-    std::vector<int> links[2];
+    std::vector<std::vector<int>> links(draws);
     if (edges)
-        for (int k = 0; k < 2; ++k)
+        for (int k = 0; k < draws; ++k)
             if (!analyses[k].error)
                 links[k] = input_labels(t, triangle_links(t.working(), analyses[k].mesh.skeleton));
-    // The realizations: (source numbering, target numbering) = (first, first), (second,
-    // second) and, with cross_realizations, the two mixed pairs, which cost a correspondence
-    // and a labelling each but no analysis.
-    struct Pairing {
-        int source, target;  // 0: the first numbering, 1: the second
-        const char* name;
-    };
-    static constexpr Pairing kPairings[] = {{0, 0, "first"},
-                                            {1, 1, "second"},
-                                            {0, 1, "first source, second target"},
-                                            {1, 0, "second source, first target"}};
+    // The realizations: (source draw, target draw) for the draws of each spacing: (first,
+    // first), (second, second) and, with cross_realizations, the two mixed pairs, which cost
+    // a correspondence and a labelling each but no analysis; then the same for the third and
+    // fourth draws, and so on.
     struct Realization {
-        Pairing pairing;
+        RealizationPairing pairing;
         SkeletonRun run;
         Report report;
         std::exception_ptr error;
     };
     std::vector<Realization> runs;
-    for (int i = 0; i < (options.skeleton_transfer.cross_realizations ? 4 : 2); ++i)
-        runs.push_back({kPairings[i], {}, {}, nullptr});
+    for (const RealizationPairing& p :
+         realization_pairings(draws, options.skeleton_transfer.cross_realizations))
+        runs.push_back({p, {}, {}, nullptr});
     const Progress labelling = sub_progress(progress, 0.9, 1.0);
     MeanProgress label_progress(labelling, static_cast<int>(runs.size()));
     tbb::parallel_for(0, static_cast<int>(runs.size()), [&](int k) {
@@ -380,7 +377,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             return;
         }
         try {
-            r.run.labels = transfer_on(t, r.pairing.source == 1, analysis.mesh,
+            r.run.labels = transfer_on(t, r.pairing.source, analysis.mesh,
                                        label_progress.part(k), r.report);
             judge_run(r.run, links[r.pairing.target], r.report);
         } catch (...) {
@@ -403,7 +400,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
     report.merge(analyses[chosen.pairing.target].report);
-    report.merge_seconds(analyses[1 - chosen.pairing.target].report);
+    for (int d = 0; d < draws; ++d)
+        if (d != chosen.pairing.target) report.merge_seconds(analyses[d].report);
     report.merge(chosen.report);
     // Agreement of every two realizations (null for a failed one); the kept one's row is
     // `agreement`.
@@ -435,13 +433,11 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     return out;
 }
 
-std::vector<int> PreparedSource::Impl::transfer_on(const ProxiedMesh& t, bool second_source,
+std::vector<int> PreparedSource::Impl::transfer_on(const ProxiedMesh& t, int source_draw,
                                                    const AnalysedMesh& target_analysis,
                                                    const Progress& progress, Report& report) const {
-    return input_labels(t, transfer_by_skeleton(proxied.working(),
-                                                second_source ? analysed_second : analysed,
-                                                working_labels,
-                                                second_source ? node_labels_second : node_labels,
+    return input_labels(t, transfer_by_skeleton(proxied.working(), analysed[source_draw],
+                                                working_labels, node_labels[source_draw],
                                                 t.working(), target_analysis, options.correspond,
                                                 options.skeleton_transfer, progress, report));
 }
@@ -574,6 +570,10 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
     : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
+    if (options.skeleton_transfer.second_opinion && options.skeleton_transfer.draws < 2)
+        throw InputError("option 'skeleton_transfer.draws' must be in 2..6, got " +
+                         std::to_string(options.skeleton_transfer.draws));
+    realization_pairings(impl_->draw_count(), true);  // throws for more than six draws
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
@@ -605,24 +605,22 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
-        auto analyse = [&](bool second, Report& r) {
-            AnalysedMesh& a = second ? impl_->analysed_second : impl_->analysed;
-            a = analyse_mesh(working, impl_->analysis_options(second), options.skeleton, Progress(), r);
-            (second ? impl_->node_labels_second : impl_->node_labels) =
-                majority_node_labels(a.skeleton, working, impl_->working_labels);
-        };
-        if (options.skeleton_transfer.second_opinion) {
-            // Both numberings at once (parallel_invoke passes an error on); the second's warnings
-            // repeat the first's, its times count.
-            Report second;
-            tbb::parallel_invoke([&] { analyse(false, report); }, [&] { analyse(true, second); });
-            report.merge_seconds(second);
-        } else {
-            analyse(false, report);
-        }
+        // Every draw at once (parallel_for passes an error on); the later draws' warnings
+        // repeat the first's, their times count.
+        const int draws = impl_->draw_count();
+        impl_->analysed.resize(draws);
+        impl_->node_labels.resize(draws);
+        std::vector<Report> reports(draws);
+        tbb::parallel_for(0, draws, [&](int k) {
+            AnalysedMesh& a = impl_->analysed[k];
+            a = analyse_mesh(working, impl_->analysis_options(k), options.skeleton, Progress(),
+                             k == 0 ? report : reports[k]);
+            impl_->node_labels[k] = majority_node_labels(a.skeleton, working, impl_->working_labels);
+        });
+        for (int k = 1; k < draws; ++k) report.merge_seconds(reports[k]);
         report.data()["source_skeleton"] = {
-            {"nodes", impl_->analysed.skeleton.node_count()},
-            {"links", impl_->analysed.skeleton.links.size()}};
+            {"nodes", impl_->analysed[0].skeleton.node_count()},
+            {"links", impl_->analysed[0].skeleton.links.size()}};
     }
     report.set_counter("source_parts", labels.part_count());
 }
