@@ -165,7 +165,7 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
 
 std::vector<RealizationPairing> realization_pairings(int draws, bool cross) {
     if (draws < 1 || draws > 6)
-        throw InputError("option 'skeleton_transfer.draws' must be in 2..6, got " + std::to_string(draws));
+        throw InputError("realization_pairings: draws must be in 1..6, got " + std::to_string(draws));
     static const char* const kOrdinal[] = {"first", "second", "third", "fourth", "fifth", "sixth"};
     std::vector<RealizationPairing> out;
     for (int a = 0; a < draws; a += 2) {

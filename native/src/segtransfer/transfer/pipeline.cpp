@@ -570,10 +570,10 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
     : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
-    if (options.skeleton_transfer.second_opinion && options.skeleton_transfer.draws < 2)
+    if (const int draws = options.skeleton_transfer.draws;
+        options.skeleton_transfer.second_opinion && (draws < 2 || draws > 6))
         throw InputError("option 'skeleton_transfer.draws' must be in 2..6, got " +
-                         std::to_string(options.skeleton_transfer.draws));
-    realization_pairings(impl_->draw_count(), true);  // throws for more than six draws
+                         std::to_string(draws));
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
