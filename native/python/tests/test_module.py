@@ -150,7 +150,8 @@ def test_default_preset_equals_the_built_in_defaults():
     assert tool["skeleton_transfer"]["repair_pieces"] is True
     assert tool["skeleton_transfer"]["draws"] == 4
     thorough = segtransfer.resolve_options(segtransfer.load_preset("thorough"))
-    assert thorough["skeleton_transfer"]["draws"] == 4
+    assert thorough["skeleton_transfer"]["draws"] == 6
+    assert segtransfer.default_options()["skeleton_transfer"]["draws"] == 4
     assert thorough["skeleton_transfer"]["repair_pieces"] is False
 
 

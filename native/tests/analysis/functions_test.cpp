@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 using namespace segtransfer;
 
@@ -165,6 +166,43 @@ TEST(Analysis, RenumberingTheMeshChangesNoValue) {
                   a.feature[o] != b.feature[v] || a.normals[o] != b.normals[v];
     }
     EXPECT_EQ(differ, 0);  // bit for bit
+}
+
+TEST(Analysis, AnEarlierAnalysisGivesTheSameValuesAtAnotherSpacing) {
+    // The second opinion's later draws: the same numbering, the MSP more widely spaced; what
+    // does not depend on the MSP comes from the earlier analysis, and every value is what a
+    // whole analysis gives. The renumbered mesh: canonical_order renumbers it.
+    fixtures::ShapeParams p;
+    p.target_faces = 6000;
+    const Mesh m = test::renumbered(fixtures::to_mesh(fixtures::make_shape(p)), 1004).mesh;
+    for (const bool canonical : {false, true}) {
+        AnalysisOptions first;
+        first.canonical_order = canonical;
+        AnalysisOptions later = first;
+        later.msp_skip_hops_offset = 1;
+        Report report, whole_report, reused_report;
+        const SurfaceFunctions earlier = analyse_surface(m, first, Progress(), report);
+        const SurfaceFunctions whole = analyse_surface(m, later, Progress(), whole_report);
+        const SurfaceFunctions reused = analyse_surface(m, later, Progress(), reused_report, &earlier);
+        EXPECT_NE(whole.msp, earlier.msp);  // another spacing: other values
+        EXPECT_EQ(reused.msp, whole.msp);   // bit for bit
+        EXPECT_EQ(reused.msp_depth, whole.msp_depth);
+        EXPECT_EQ(reused.msp_inscribed, whole.msp_inscribed);
+        EXPECT_EQ(reused.msp_gradient, whole.msp_gradient);
+        EXPECT_EQ(reused.agd_raw, whole.agd_raw);
+        EXPECT_EQ(reused.agd, whole.agd);
+        EXPECT_EQ(reused.feature, whole.feature);
+        EXPECT_EQ(reused.concavity, whole.concavity);
+        EXPECT_EQ(reused.normals, whole.normals);
+        EXPECT_EQ(reused.vertex_areas, whole.vertex_areas);
+        EXPECT_EQ(reused.topology.vertex_neighbors, whole.topology.vertex_neighbors);
+        EXPECT_EQ(reused.canonical, canonical);
+        EXPECT_EQ(reused_report.seconds("analysis.agd"), 0.0);  // not computed again
+        EXPECT_GT(whole_report.seconds("analysis.agd"), 0.0);
+        AnalysisOptions other = later;
+        other.canonical_order = !canonical;
+        EXPECT_THROW(analyse_surface(m, other, Progress(), reused_report, &earlier), std::logic_error);
+    }
 }
 
 TEST(CanonicalOrder, RenumberedMeshesGetTheSameNumbering) {

@@ -211,7 +211,10 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
         // Every realization of the skeleton chain, to score on a benchmark; the kept one is among
         // them (the skeleton result is it, unless a part fell back to the rigid labels).
         const auto& second = r.report.data().at("skeleton_second_opinion");
-        ASSERT_EQ(second.at("realizations").size(), 4u);
+        const SkeletonTransferOptions so;
+        const size_t n = realization_pairings(so.draws, so.cross_realizations).size();
+        ASSERT_EQ(n, 8u);  // four draws, crossed within each spacing
+        ASSERT_EQ(second.at("realizations").size(), n);
         for (const auto& name : second.at("realizations")) {
             const auto it = r.alternatives.find("skeleton realization: " + name.get<std::string>());
             ASSERT_NE(it, r.alternatives.end()) << name;
@@ -219,20 +222,25 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
         }
         // The per-realization record: matched shares in [0, 1], a square agreement matrix
         // with ones on its diagonal, each realization's agreement with the rigid result.
-        ASSERT_EQ(second.at("matched_share").size(), 4u);
-        ASSERT_EQ(second.at("log10_leaf_cost").size(), 4u);
+        ASSERT_EQ(second.at("matched_share").size(), n);
+        ASSERT_EQ(second.at("log10_leaf_cost").size(), n);
+        ASSERT_EQ(second.at("consensus").size(), n);
         const auto& pairwise = second.at("pairwise_agreement");
-        ASSERT_EQ(pairwise.size(), 4u);
-        for (size_t i = 0; i < 4; ++i) {
+        ASSERT_EQ(pairwise.size(), n);
+        for (size_t i = 0; i < n; ++i) {
             const double m = second.at("matched_share")[i];
             EXPECT_TRUE(m >= 0.0 && m <= 1.0) << m;
-            ASSERT_EQ(pairwise[i].size(), 4u);
+            ASSERT_EQ(pairwise[i].size(), n);
             EXPECT_DOUBLE_EQ(pairwise[i][i].get<double>(), 1.0);
-            for (size_t j = 0; j < 4; ++j)
+            double others = 0.0;
+            for (size_t j = 0; j < n; ++j) {
                 EXPECT_DOUBLE_EQ(pairwise[i][j].get<double>(), pairwise[j][i].get<double>());
+                if (j != i) others += pairwise[i][j].get<double>();
+            }
+            EXPECT_NEAR(second.at("consensus")[i].get<double>(), others / (n - 1), 1e-12);
         }
         const auto& rigid_agreement = d.at("skeleton").at("realization_agreement");
-        EXPECT_EQ(rigid_agreement.size(), 4u);
+        EXPECT_EQ(rigid_agreement.size(), n);
         EXPECT_DOUBLE_EQ(rigid_agreement.at(second.at("chosen").get<std::string>()).get<double>(),
                          d.at("skeleton").at("agreement").get<double>());
         if (!r.report.data().at("auto").contains("parts"))
@@ -276,11 +284,15 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
     const Mesh& source = pair.source;
     const Mesh& posed = pair.posed;
     const double default_matched = SkeletonTransferOptions{}.matched_weight;
+    const double default_consensus = SkeletonTransferOptions{}.consensus_weight;
     auto run = [&](bool second_opinion, bool flipped, bool cross, double thickness_weight = 1.0,
-                   double matched_weight = SkeletonTransferOptions{}.matched_weight) {
+                   double matched_weight = SkeletonTransferOptions{}.matched_weight,
+                   double consensus_weight = SkeletonTransferOptions{}.consensus_weight) {
         TransferOptions o;
         o.method = "skeleton";
         o.skeleton_transfer.second_opinion = second_opinion;
+        o.skeleton_transfer.draws = 2;  // the two numberings (four draws: FourDrawsAdd... below)
+        o.skeleton_transfer.consensus_weight = consensus_weight;
         o.skeleton_transfer.cross_realizations = cross;
         o.skeleton_transfer.thickness_weight = thickness_weight;
         o.skeleton_transfer.matched_weight = matched_weight;
@@ -292,7 +304,7 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
     };
     const TargetResult first = run(false, false, false), second = run(false, true, false);
     const TargetResult both = run(true, false, false), four = run(true, false, true);
-    const TargetResult areas = run(true, false, true, 0.0, 0.0), thick = run(true, false, true, 10.0);
+    const TargetResult areas = run(true, false, true, 0.0, 0.0, 0.0), thick = run(true, false, true, 10.0);
     const TargetResult matched = run(true, false, true, 1.0, 10.0);
     ASSERT_TRUE(first.ok && second.ok && both.ok && four.ok && areas.ok && thick.ok && matched.ok);
     EXPECT_FALSE(first.report.data().contains("skeleton_second_opinion"));
@@ -335,16 +347,19 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
     for (const TargetResult* r : {&both, &four, &areas, &thick, &matched}) {
         const auto& d = r->report.data().at("skeleton_second_opinion");
         const std::vector<double> distance = d.at("share_distance"), thickness = d.at("thickness_distance");
-        const std::vector<double> shares = d.at("matched_share");
+        const std::vector<double> shares = d.at("matched_share"), consensus = d.at("consensus");
         const size_t n = r == &both ? 2 : 4;
         const double weight = r == &areas ? 0.0 : r == &thick ? 10.0 : 1.0;
         const double matched_weight = r == &areas ? 0.0 : r == &matched ? 10.0 : default_matched;
+        const double consensus_weight = r == &areas ? 0.0 : default_consensus;
         ASSERT_EQ(distance.size(), n);
         ASSERT_EQ(thickness.size(), n);
         ASSERT_EQ(shares.size(), n);
+        ASSERT_EQ(consensus.size(), n);
         EXPECT_EQ(d.at("realizations").size(), n);
         auto judged = [&](size_t i) {
-            return distance[i] + weight * thickness[i] - matched_weight * shares[i];
+            return distance[i] + weight * thickness[i] - matched_weight * shares[i] +
+                   consensus_weight * (1.0 - consensus[i]);
         };
         size_t best = 0;
         for (size_t i = 0; i < n; ++i) {
@@ -437,8 +452,12 @@ TEST(SkeletonSecondOpinion, FourDrawsAddBothNumberingsAtOneHopMore) {
     EXPECT_NE(third.report.counters().at("analysis.msp_traced_vertices"),
               first.report.counters().at("analysis.msp_traced_vertices"));
     const SkeletonTransferOptions so;
+    const std::vector<double> consensus = d4.at("consensus");
     size_t best = 0;
-    auto judged = [&](size_t i) { return sd[i] + so.thickness_weight * td[i] - so.matched_weight * ms[i]; };
+    auto judged = [&](size_t i) {
+        return sd[i] + so.thickness_weight * td[i] - so.matched_weight * ms[i] +
+               so.consensus_weight * (1.0 - consensus[i]);
+    };
     for (size_t i = 0; i < 8; ++i)
         if (judged(i) < judged(best)) best = i;
     EXPECT_EQ(d4.at("chosen"), names[best]);
@@ -498,6 +517,39 @@ TEST(SkeletonSecondOpinion, TheThicknessWeightDecidesBetweenAreasAndThicknesses)
     EXPECT_EQ(choose_realization({{false, 0.0, 0.0}, {true, 0.9, 0.9}}, 1.0), 1);  // failed ones never
     EXPECT_EQ(choose_realization({{false, 0.0, 0.0}}, 1.0), -1);
     EXPECT_EQ(choose_realization({}, 1.0), -1);
+}
+
+TEST(SkeletonSecondOpinion, TheConsensusKeepsALoneDrawFromWinningByAHair) {
+    // Three realizations that agree with each other on 95 % of the area and a fourth that
+    // agrees with them on 70 % and measures a little nearer the source (Chair 114 with four
+    // draws: 0.285 against 0.287); a failed one (null agreements) counts for no one.
+    using nlohmann::json;
+    const std::vector<std::vector<json>> pairwise = {{1.0, 0.95, 0.95, 0.70, json()},
+                                                     {0.95, 1.0, 0.95, 0.70, json()},
+                                                     {0.95, 0.95, 1.0, 0.70, json()},
+                                                     {0.70, 0.70, 0.70, 1.0, json()},
+                                                     {json(), json(), json(), json(), json()}};
+    const std::vector<double> consensus = realization_consensus(pairwise);
+    ASSERT_EQ(consensus.size(), 5u);
+    EXPECT_NEAR(consensus[0], (0.95 + 0.95 + 0.70) / 3, 1e-12);
+    EXPECT_NEAR(consensus[3], 0.70, 1e-12);
+    EXPECT_EQ(consensus[4], -1.0);
+    EXPECT_EQ(realization_consensus({{1.0}}), std::vector<double>{-1.0});  // alone: unknown
+    std::vector<RealizationScore> scores = {{true, 0.20, 0.09, 0.0},
+                                            {true, 0.20, 0.087, 0.0},
+                                            {true, 0.20, 0.088, 0.0},
+                                            {true, 0.20, 0.085, 0.0},
+                                            {false, 0.0, 0.0, 0.0}};
+    for (size_t i = 0; i < scores.size(); ++i) scores[i].consensus = consensus[i];
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.3, 0.0), 3);  // without it the lone one wins
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.3, 0.5), 1);  // 0.287 + 0.045 against 0.285 + 0.15
+    // far nearer the source, the lone one still wins
+    scores[3].share_distance = 0.05;
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.3, 0.5), 3);
+    // an unknown consensus adds nothing
+    EXPECT_EQ(choose_realization({{true, 0.30, 0.0, 0.0, -1.0}, {true, 0.30, 0.0, 0.0, 0.9}}, 1.0, 0.3,
+                                 0.5),
+              0);
 }
 
 TEST(SkeletonSecondOpinion, TheMatchedShareTellsApartRealizationsWhosePartsMeasureAlike) {

@@ -8,31 +8,18 @@
 #include "segtransfer/core/errors.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 namespace segtransfer {
 
 namespace {
 
-// The functions of `mesh` as it is numbered (greedy choices follow the vertex order).
-SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& options,
-                                  const Progress& progress, Report& report) {
-    SurfaceFunctions out;
-    {
-        StageTimer timer(report, "analysis.topology");
-        out.topology = build_topology(mesh);
-    }
+// The MSP and its gradient of `mesh` as it is numbered, into `out` (whose topology is that of
+// `mesh`).
+void analyse_msp(const Mesh& mesh, const AnalysisOptions& options, const Progress& progress,
+                 Report& report, SurfaceFunctions& out) {
     const MeshTopology& topo = out.topology;
-    out.normals = topo.vertex_normals;
-    out.vertex_areas = topo.vertex_areas;
-    int degenerate = 0;
-    for (int v = 0; v < mesh.vertex_count(); ++v)
-        if (topo.vertex_normals[v].squaredNorm() == 0.0) ++degenerate;
-    if (degenerate > 0)
-        report.warn("analysis_degenerate_normals",
-                    std::to_string(degenerate) +
-                        " vertices have no normal (isolated, or only in zero-area faces)",
-                    "mesh");
     progress.report(0.0, "MSP");
     const int hops = std::max(
         0, msp_skip_hops_for(mesh.vertex_count(), options.msp_skip_hops) + options.msp_skip_hops_offset);
@@ -62,6 +49,28 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
         report.set_counter("analysis.msp_gradient_skip_hops", gradient_hops);
         out.msp_gradient = compute_msp_gradient(mesh, topo, out.msp, radius, progress, gradient_hops);
     }
+}
+
+// The functions of `mesh` as it is numbered (greedy choices follow the vertex order).
+SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& options,
+                                  const Progress& progress, Report& report) {
+    SurfaceFunctions out;
+    {
+        StageTimer timer(report, "analysis.topology");
+        out.topology = build_topology(mesh);
+    }
+    const MeshTopology& topo = out.topology;
+    out.normals = topo.vertex_normals;
+    out.vertex_areas = topo.vertex_areas;
+    int degenerate = 0;
+    for (int v = 0; v < mesh.vertex_count(); ++v)
+        if (topo.vertex_normals[v].squaredNorm() == 0.0) ++degenerate;
+    if (degenerate > 0)
+        report.warn("analysis_degenerate_normals",
+                    std::to_string(degenerate) +
+                        " vertices have no normal (isolated, or only in zero-area faces)",
+                    "mesh");
+    analyse_msp(mesh, options, progress, report, out);
     progress.report(0.7, "AGD");
     {
         StageTimer timer(report, "analysis.agd");
@@ -81,10 +90,45 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
     return out;
 }
 
+// `earlier` with its MSP and gradient computed anew by `options` (see analyse_surface).
+SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
+                               const Progress& progress, Report& report,
+                               const SurfaceFunctions& earlier) {
+    const int n = mesh.vertex_count();
+    if (earlier.canonical != options.canonical_order || static_cast<int>(earlier.agd.size()) != n ||
+        static_cast<int>(earlier.topology.vertex_normals.size()) != n)
+        throw std::logic_error("analyse_surface: the earlier analysis is of another mesh or numbering");
+    SurfaceFunctions out = earlier;
+    if (!options.canonical_order) {
+        analyse_msp(mesh, options, progress, report, out);
+        progress.report(1.0, "analysis done");
+        return out;
+    }
+    const CanonicalOrder order = canonical_order(mesh);
+    if (order.identity) {
+        analyse_msp(mesh, options, progress, report, out);
+    } else {
+        const Mesh renumbered = renumber_mesh(mesh, order);
+        SurfaceFunctions c;
+        {
+            StageTimer timer(report, "analysis.topology");
+            c.topology = build_topology(renumbered);
+        }
+        analyse_msp(renumbered, options, progress, report, c);
+        out.msp = to_mesh_order(c.msp, order);
+        out.msp_depth = to_mesh_order(c.msp_depth, order);
+        out.msp_inscribed = to_mesh_order(c.msp_inscribed, order);
+        out.msp_gradient = to_mesh_order(c.msp_gradient, order);
+    }
+    progress.report(1.0, "analysis done");
+    return out;
+}
+
 }  // namespace
 
 SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
-                                 const Progress& progress, Report& report) {
+                                 const Progress& progress, Report& report,
+                                 const SurfaceFunctions* earlier) {
     if (mesh.triangle_count() == 0 || mesh.vertex_count() == 0)
         throw InputError("analysis: the mesh has no triangles");
     if (options.slice_directions < 1 || options.slice_directions > 360)
@@ -92,6 +136,7 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
                          std::to_string(options.slice_directions));
     if (!(options.gradient_radius > 0.0))
         throw InputError("option 'analysis.gradient_radius' must be positive");
+    if (earlier) return reanalyse_msp(mesh, options, progress, report, *earlier);
     if (!options.canonical_order) return analyse_in_order(mesh, options, progress, report);
     // Computed on the mesh in its canonical numbering and put back in the mesh's order: the
     // sampling choices (traced MSP vertices, AGD sources, slice frames) and every

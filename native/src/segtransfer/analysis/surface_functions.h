@@ -64,7 +64,13 @@ struct CanonicalOrder;
 SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOrder& order,
                                     bool to_canonical, const Mesh& renumbered);
 
+//! With `earlier` (analyse_surface of the same mesh with the same canonical_order and
+//! agd_samples, other MSP options), only the MSP and its gradient are computed: the topology,
+//! normals, areas, AGD and dihedral feature do not depend on the MSP options and are copied,
+//! so the result is the same as without `earlier` (std::logic_error when `earlier` is of
+//! another mesh or numbering).
 SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
-                                 const Progress& progress, Report& report);
+                                 const Progress& progress, Report& report,
+                                 const SurfaceFunctions* earlier = nullptr);
 
 }  // namespace segtransfer

@@ -38,17 +38,30 @@ double share_distance(const AreaShares& a, const AreaShares& b) {
 }
 
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
-                       double matched_weight) {
+                       double matched_weight, double consensus_weight) {
     int k = -1;
     double best = 0;
     for (size_t i = 0; i < scores.size(); ++i) {
         if (!scores[i].ok) continue;
         const double s =
             judged_distance(scores[i].share_distance, scores[i].thickness_distance, thickness_weight) -
-            matched_weight * std::max(0.0, scores[i].matched_share);
+            matched_weight * std::max(0.0, scores[i].matched_share) +
+            (scores[i].consensus >= 0.0 ? consensus_weight * (1.0 - scores[i].consensus) : 0.0);
         if (k < 0 || s < best) k = static_cast<int>(i), best = s;
     }
     return k;
+}
+
+std::vector<double> realization_consensus(const std::vector<std::vector<nlohmann::json>>& pairwise) {
+    std::vector<double> out(pairwise.size(), -1.0);
+    for (size_t i = 0; i < pairwise.size(); ++i) {
+        double sum = 0.0;
+        int count = 0;
+        for (size_t j = 0; j < pairwise[i].size(); ++j)
+            if (j != i && pairwise[i][j].is_number()) sum += pairwise[i][j].get<double>(), ++count;
+        if (count > 0) out[i] = sum / count;
+    }
+    return out;
 }
 
 bool guided_candidate_wins(double agreement, double to_beat, const RealizationScore& candidate,
@@ -190,8 +203,10 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
                                      Report& report) {
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
                    thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
-                   leaf_costs = nlohmann::json::array();
+                   leaf_costs = nlohmann::json::array(), consensus = nlohmann::json::array();
     for (const RealizationRecord& r : realizations) {
+        consensus.push_back(r.score.ok && r.score.consensus >= 0 ? nlohmann::json(r.score.consensus)
+                                                                 : nlohmann::json());
         matched.push_back(r.score.ok && r.score.matched_share >= 0
                               ? nlohmann::json(r.score.matched_share)
                               : nlohmann::json());
@@ -220,6 +235,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
             {"agreement", kept && k < static_cast<int>(pairwise.size()) ? nlohmann::json(pairwise[k])
                                                                         : nlohmann::json()},
             {"matched_share", matched},
+            {"consensus", consensus},
             {"log10_leaf_cost", leaf_costs},
             {"pairwise_agreement", pairwise}};
 }

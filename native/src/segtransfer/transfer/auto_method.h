@@ -55,6 +55,7 @@ struct RealizationScore {
     double share_distance = 1.0;      //!< part areas against the source's
     double thickness_distance = 0.0;  //!< part thicknesses against the source's (thickness.h)
     double matched_share = -1.0;      //!< share of the target's skeleton nodes its correspondence labelled directly; -1: unknown
+    double consensus = -1.0;          //!< mean label agreement (area share) with the other realizations that ran; -1: unknown (no other)
 };
 
 //! The distance by which results are compared with the source: part areas plus
@@ -65,10 +66,15 @@ inline double judged_distance(double share_distance, double thickness_distance,
 }
 
 //! The realization to keep: the first of the least share_distance + thickness_weight x
-//! thickness_distance - matched_weight x matched_share (an unknown share counts as 0) among
-//! those that ran; -1 when none did.
+//! thickness_distance - matched_weight x matched_share (an unknown share counts as 0) +
+//! consensus_weight x (1 - consensus) (an unknown consensus adds nothing) among those that
+//! ran; -1 when none did.
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
-                       double matched_weight = 0.0);
+                       double matched_weight = 0.0, double consensus_weight = 0.0);
+
+//! Each realization's mean agreement with the others that ran, from their pairwise
+//! agreements (`pairwise[i][j]`, null where either failed): -1 where there is no other.
+std::vector<double> realization_consensus(const std::vector<std::vector<nlohmann::json>>& pairwise);
 
 //! Share of the target's skeleton nodes the correspondence labelled directly, from the
 //! skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.
@@ -97,7 +103,7 @@ struct RealizationRecord {
 
 //! The report record `skeleton_second_opinion` of the realizations: `chosen` (the name of
 //! realization k), `realizations`, per realization `share_distance`, `thickness_distance`,
-//! `matched_share` and `log10_leaf_cost` (null for a failed one or one without the value),
+//! `matched_share`, `consensus` and `log10_leaf_cost` (null for a failed one or one without the value),
 //! `pairwise_agreement` (as given) and `agreement` (its row k). Each failed realization also
 //! gives a warning `skeleton_realization_failed` naming it and its error.
 nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& realizations, int k,

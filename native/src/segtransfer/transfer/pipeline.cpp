@@ -133,6 +133,17 @@ nlohmann::json load_preset(const std::string& name_or_path) {
 
 namespace {
 
+// Runs analyse(k) for the draws 0..draws-1 of the second opinion (PreparedSource::Impl::
+// analysis_options): the first draw of each numbering (0 and 1) at once, then the later draws
+// at once, so that each of those can reuse the analysis of the first draw of its numbering
+// (k % 2: same numbering, another MSP spacing) for what does not depend on the MSP.
+template <class Analyse>
+void analyse_draws(int draws, const Analyse& analyse) {
+    const int first = std::min(draws, 2);
+    tbb::parallel_for(0, first, [&](int k) { analyse(k); });
+    if (draws > first) tbb::parallel_for(first, draws, [&](int k) { analyse(k); });
+}
+
 // Progress of a sub-task mapped onto [from, to] of the caller's.
 Progress sub_progress(const Progress& progress, double from, double to) {
     return Progress(
@@ -246,7 +257,8 @@ struct PreparedSource::Impl {
         return options.skeleton_transfer.second_opinion ? options.skeleton_transfer.draws : 1;
     }
     // analysis options of draw k: the other vertex numbering (canonical_order flipped) when k
-    // is odd, the MSP traced k / 2 hops more widely spaced
+    // is odd, the MSP traced k / 2 hops more widely spaced (so draw k differs from draw k % 2
+    // in the MSP spacing only, which analyse_draws relies on)
     AnalysisOptions analysis_options(int k) const {
         AnalysisOptions analysis = options.analysis;
         if (k % 2 == 1) analysis.canonical_order = !analysis.canonical_order;
@@ -338,10 +350,12 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     std::vector<Analysis> analyses(draws);
     const Progress analysing = sub_progress(progress, 0.0, 0.9);
     MeanProgress analysis_progress(analysing, draws);
-    tbb::parallel_for(0, draws, [&](int k) {
+    analyse_draws(draws, [&](int k) {
+        const bool reuse = k >= 2 && !analyses[k % 2].error;
         try {
             analyses[k].mesh = analyse_mesh(t.working(), analysis_options(k), options.skeleton,
-                                            analysis_progress.part(k), analyses[k].report);
+                                            analysis_progress.part(k), analyses[k].report,
+                                            reuse ? &analyses[k % 2].mesh.functions : nullptr);
         } catch (...) {
             analyses[k].error = std::current_exception();
         }
@@ -396,15 +410,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
                           correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
     }
-    const int k = choose_realization(scores, so.thickness_weight, so.matched_weight);
-    if (k < 0) std::rethrow_exception(runs[0].error);
-    const Realization& chosen = runs[k];
-    report.merge(analyses[chosen.pairing.target].report);
-    for (int d = 0; d < draws; ++d)
-        if (d != chosen.pairing.target) report.merge_seconds(analyses[d].report);
-    report.merge(chosen.report);
-    // Agreement of every two realizations (null for a failed one); the kept one's row is
-    // `agreement`.
+    // Agreement of every two realizations (null for a failed one; the kept one's row is
+    // `agreement`) and each one's mean agreement with the others (skeleton_transfer.
+    // consensus_weight).
     const size_t n = runs.size();
     std::vector<std::vector<nlohmann::json>> pairwise(n, std::vector<nlohmann::json>(n));
     for (size_t i = 0; i < n; ++i) {
@@ -415,6 +423,16 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                 pairwise[i][j] = pairwise[j][i] =
                     label_agreement(target, runs[i].run.labels, runs[j].run.labels);
     }
+    const std::vector<double> consensus = realization_consensus(pairwise);
+    for (size_t i = 0; i < n; ++i) scores[i].consensus = consensus[i];
+    const int k = choose_realization(scores, so.thickness_weight, so.matched_weight,
+                                     so.consensus_weight);
+    if (k < 0) std::rethrow_exception(runs[0].error);
+    const Realization& chosen = runs[k];
+    report.merge(analyses[chosen.pairing.target].report);
+    for (int d = 0; d < draws; ++d)
+        if (d != chosen.pairing.target) report.merge_seconds(analyses[d].report);
+    report.merge(chosen.report);
     std::vector<RealizationRecord> records;
     for (size_t i = 0; i < n; ++i) {
         if (static_cast<int>(i) != k) report.merge_seconds(runs[i].report);
@@ -605,16 +623,17 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
-        // Every draw at once (parallel_for passes an error on); the later draws' warnings
-        // repeat the first's, their times count.
+        // Every draw (parallel_for passes an error on); the later draws' warnings repeat the
+        // first's, their times count.
         const int draws = impl_->draw_count();
         impl_->analysed.resize(draws);
         impl_->node_labels.resize(draws);
         std::vector<Report> reports(draws);
-        tbb::parallel_for(0, draws, [&](int k) {
+        analyse_draws(draws, [&](int k) {
             AnalysedMesh& a = impl_->analysed[k];
             a = analyse_mesh(working, impl_->analysis_options(k), options.skeleton, Progress(),
-                             k == 0 ? report : reports[k]);
+                             k == 0 ? report : reports[k],
+                             k >= 2 ? &impl_->analysed[k % 2].functions : nullptr);
             impl_->node_labels[k] = majority_node_labels(a.skeleton, working, impl_->working_labels);
         });
         for (int k = 1; k < draws; ++k) report.merge_seconds(reports[k]);

@@ -33,10 +33,11 @@ namespace segtransfer {
 
 struct SkeletonTransferOptions {
     bool second_opinion = true;      //!< run the chain on both vertex numberings (analysis.canonical_order as set and flipped, source and target; the two in parallel) and keep the result whose part areas (and thicknesses: thickness_weight) are nearer the source's
-    int draws = 2;                   //!< with second_opinion, analyses of each mesh (2-6): draw k is numbered as analysis.canonical_order when k is even and flipped when odd, and traces the MSP with analysis.msp_skip_hops_offset + k / 2 more hops; draws of the same spacing (k / 2) are matched with each other. 2: the two numberings; 4: those and both again at one hop more (twice the analysis; docs/stages/transfer.md, "Second opinion")
+    int draws = 4;                   //!< with second_opinion, analyses of each mesh (2-6): draw k is numbered as analysis.canonical_order when k is even and flipped when odd, and traces the MSP with analysis.msp_skip_hops_offset + k / 2 more hops; draws of the same spacing (k / 2) are matched with each other. 2: the two numberings (about 2/3 of the time); 4: those and both again at one hop more (docs/stages/transfer.md, "Draws")
     bool cross_realizations = true;  //!< with second_opinion, also match the source on each numbering with the target on the other numbering of the same spacing (four realizations per two draws; two more correspondences and labellings, no more analysis)
     double thickness_weight = 1.0;   //!< with second_opinion, a realization is judged by its part area distance plus this x its part thickness distance (thickness.h; ln units) from the source's; 0: part areas only
     double matched_weight = 0.3;     //!< with second_opinion, a realization's judged distance (above) minus this x the share of the target's skeleton nodes its correspondence labelled directly is what the choice minimises: of two realizations whose parts measure alike, the one that matched more of the target (docs/stages/transfer.md, "Second opinion"); 0: judged distance only
+    double consensus_weight = 0.5;   //!< with second_opinion, plus this x (1 - the realization's mean label agreement with the other realizations) in what the choice minimises: a realization that disagrees with the others is a lucky draw more often than a right one, even when its parts measure nearer the source's (docs/stages/transfer.md, "Consensus"); 0: not counted
     bool repair_pieces = false;      //!< with second_opinion, each realization's parts are repaired where their pieces differ from the source's: a piece (of one part and one target skeleton link) given to a part with fewer pieces than on the source (three handles and one jaw where the source has two of each), or two pieces exchanging their parts, when that lowers the judged distance (areas + thickness_weight x thicknesses) by pieces.min_gain (piece_counts.h); off: it lifts Plier but costs Hand, Human, Chair and Cup (docs/stages/transfer.md, "Piece repair")
     PieceRepairOptions pieces;       //!< the piece repair's options
     int smoothing_rounds = 3;        //!< majority-filter passes over triangle neighbours of the node-owner labels (0 = none)
@@ -57,7 +58,8 @@ struct SkeletonTransferOptions {
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_opinion, draws,
                                                 cross_realizations, thickness_weight,
-                                                matched_weight, repair_pieces, pieces,
+                                                matched_weight, consensus_weight,
+                                                repair_pieces, pieces,
                                                 smoothing_rounds,
                                                 refine_boundaries, use_snakes, volumetric_ratio,
                                                 max_border_shift, anchored_labels, anchored,
@@ -71,9 +73,10 @@ struct AnalysedMesh {
     Skeleton skeleton;
 };
 
-//! Analysis + skeleton of one mesh.
+//! Analysis + skeleton of one mesh; `earlier`: see analyse_surface (the same result, less work).
 AnalysedMesh analyse_mesh(const Mesh& mesh, const AnalysisOptions& analysis,
-                          const SkeletonOptions& skeleton, const Progress& progress, Report& report);
+                          const SkeletonOptions& skeleton, const Progress& progress, Report& report,
+                          const SurfaceFunctions* earlier = nullptr);
 
 //! Per-target-triangle labels through the skeleton correspondence. `source_triangle_labels`
 //! (per source triangle) are what the boundaries are extracted from; `source_node_labels` (per
