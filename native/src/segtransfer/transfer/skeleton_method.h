@@ -32,7 +32,7 @@
 namespace segtransfer {
 
 struct SkeletonTransferOptions {
-    bool second_opinion = true;      //!< run the chain on both vertex numberings (analysis.canonical_order as set and flipped, source and target; the two in parallel) and keep the result whose part areas (and thicknesses: thickness_weight) are nearer the source's
+    bool second_opinion = true;      //!< run the chain on several analyses of each mesh (draws: both vertex numberings, analysis.canonical_order as set and flipped, at one or more MSP spacings; source and target) and keep the realization judged nearest the source (part areas, thicknesses: thickness_weight, matched_weight, consensus_weight); false: one analysis, one run
     int draws = 4;                   //!< with second_opinion, analyses of each mesh (2-6): draw k is numbered as analysis.canonical_order when k is even and flipped when odd, and traces the MSP with analysis.msp_skip_hops_offset + k / 2 more hops; draws of the same spacing (k / 2) are matched with each other. 2: the two numberings (about 2/3 of the time); 4: those and both again at one hop more (docs/stages/transfer.md, "Draws")
     bool cross_realizations = true;  //!< with second_opinion, also match the source on each numbering with the target on the other numbering of the same spacing (four realizations per two draws; two more correspondences and labellings, no more analysis)
     double thickness_weight = 1.0;   //!< with second_opinion, a realization is judged by its part area distance plus this x its part thickness distance (thickness.h; ln units) from the source's; 0: part areas only
