@@ -90,6 +90,12 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
     return out;
 }
 
+// The numbering the functions are computed in: with `canonical_order` the mesh's canonical
+// numbering (identity when the mesh is numbered so already), else the mesh's own (identity).
+CanonicalOrder working_order(const Mesh& mesh, const AnalysisOptions& options) {
+    return options.canonical_order ? canonical_order(mesh) : CanonicalOrder{};
+}
+
 // `earlier` with its MSP and gradient computed anew by `options` (see analyse_surface).
 SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
                                const Progress& progress, Report& report,
@@ -99,12 +105,7 @@ SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
         static_cast<int>(earlier.topology.vertex_normals.size()) != n)
         throw std::logic_error("analyse_surface: the earlier analysis is of another mesh or numbering");
     SurfaceFunctions out = earlier;
-    if (!options.canonical_order) {
-        analyse_msp(mesh, options, progress, report, out);
-        progress.report(1.0, "analysis done");
-        return out;
-    }
-    const CanonicalOrder order = canonical_order(mesh);
+    const CanonicalOrder order = working_order(mesh, options);
     if (order.identity) {
         analyse_msp(mesh, options, progress, report, out);
     } else {
@@ -137,19 +138,16 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
     if (!(options.gradient_radius > 0.0))
         throw InputError("option 'analysis.gradient_radius' must be positive");
     if (earlier) return reanalyse_msp(mesh, options, progress, report, *earlier);
-    if (!options.canonical_order) return analyse_in_order(mesh, options, progress, report);
-    // Computed on the mesh in its canonical numbering and put back in the mesh's order: the
-    // sampling choices (traced MSP vertices, AGD sources, slice frames) and every
-    // floating-point sum then follow the geometry, not the file's vertex and triangle order.
-    const CanonicalOrder order = canonical_order(mesh);
-    if (order.identity) {
-        SurfaceFunctions out = analyse_in_order(mesh, options, progress, report);
-        out.canonical = true;
-        return out;
-    }
-    const SurfaceFunctions c = analyse_in_order(renumber_mesh(mesh, order), options, progress, report);
-    SurfaceFunctions out = renumber_functions(c, order, false, mesh);
-    out.canonical = true;
+    // With canonical_order computed on the mesh in its canonical numbering and put back in the
+    // mesh's order: the sampling choices (traced MSP vertices, AGD sources, slice frames) and
+    // every floating-point sum then follow the geometry, not the file's vertex and triangle order.
+    const CanonicalOrder order = working_order(mesh, options);
+    SurfaceFunctions out =
+        order.identity ? analyse_in_order(mesh, options, progress, report)
+                       : renumber_functions(
+                             analyse_in_order(renumber_mesh(mesh, order), options, progress, report),
+                             order, false, mesh);
+    out.canonical = options.canonical_order;
     return out;
 }
 
