@@ -205,6 +205,10 @@ TEST(Skeleton, PsbBluntEndIsNotForkedAtAFinerTriangulation) {
     // end). The step now leaves an extremity alone when the branch's own terminal is within
     // extremity_reach x its radius of the new tip. This is one case: over 60 PSB targets the
     // junction and terminal counts still change on 33 when split (docs/stages/skeleton.md).
+    // Since the MSP is traced at a quarter of the vertices on every mesh above 1000 vertices
+    // (stop 30), the pivot's crossing is two junctions 9 nodes apart on the original (6k
+    // vertices) and one junction of degree 4 on the subdivided copy: the same crossing, not
+    // the fork checked here, so the junctions are only bounded.
     const std::string psb = std::string(SEGTRANSFER_SOURCE_DIR) + "/build/psb";
     if (!std::filesystem::exists(psb + "/off/208.off"))
         GTEST_SKIP() << "benchmark not unpacked in " << psb << " (see ../shared/psb/README.md)";
@@ -212,8 +216,10 @@ TEST(Skeleton, PsbBluntEndIsNotForkedAtAFinerTriangulation) {
     const Mesh m = intake_polygons(read_mesh_file(psb + "/off/208.off"), IntakeOptions{}, report);
     const test::SkeletonSummary a = test::summarise(run(m).s);
     const test::SkeletonSummary b = test::summarise(run(midpoint_subdivided(m)).s);
-    EXPECT_EQ(a.junctions, 1);
     EXPECT_EQ(a.terminals, 4);
-    EXPECT_EQ(b.junctions, a.junctions);
     EXPECT_EQ(b.terminals, a.terminals);
+    for (const auto& s : {a, b}) {
+        EXPECT_GE(s.junctions, 1);
+        EXPECT_LE(s.junctions, 2);
+    }
 }

@@ -257,7 +257,7 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
 
 TEST(AutoMethod, APartWithAnImplausibleAreaFallsBackToTheRigidResult) {
     const Mesh m = three_triangles();  // areas 0.5, 0.5, 2
-    const AreaShares source{{0, 1.0 / 3}, {1, 1.0 / 6}, {2, 0.5}};
+    const AreaShares source{{0, 1.0 / 6}, {1, 1.0 / 6}, {2, 2.0 / 3}};
     const std::vector<int> rigid{0, 1, 2};
     std::vector<int> skeleton{0, 0, 2};  // part 1 is missing from the skeleton result
     AutoOptions o;
@@ -271,6 +271,29 @@ TEST(AutoMethod, APartWithAnImplausibleAreaFallsBackToTheRigidResult) {
     EXPECT_DOUBLE_EQ(parts.at("1").at("area_ratio").get<double>(), 0.0);
     EXPECT_EQ(parts.at("0").at("method"), "skeleton");
     EXPECT_EQ(parts.at("2").at("method"), "skeleton");
+}
+
+TEST(AutoMethod, APartFallbackThatPutsThePartAreasFartherFromTheSourcesIsRefused) {
+    const Mesh m = three_triangles();  // areas 0.5, 0.5, 2
+    const AreaShares source{{0, 1.0 / 3}, {1, 1.0 / 6}, {2, 0.5}};
+    // Part 1 is missing from the skeleton result, but the rigid result (a loose fit) puts part
+    // 1 everywhere: taking its labels wherever either puts part 1 would relabel the whole mesh.
+    const std::vector<int> rigid{1, 1, 1};
+    const std::vector<int> skeleton{0, 0, 2};
+    AutoOptions o;
+    o.max_part_ratio = 2;
+    std::vector<int> labels = skeleton;
+    const auto parts = fall_back_per_part(m, source, rigid, labels, o);
+    EXPECT_EQ(labels, skeleton);
+    EXPECT_EQ(parts.at("1").at("method"), "skeleton");
+    EXPECT_TRUE(parts.at("1").at("refused_fallback").get<bool>());
+    EXPECT_DOUBLE_EQ(parts.at("1").at("area_ratio").get<double>(), 0.0);
+    EXPECT_FALSE(parts.at("0").contains("refused_fallback"));
+    // Without the check the fallback goes through.
+    o.fallback_needs_nearer_parts = false;
+    labels = skeleton;
+    EXPECT_EQ(fall_back_per_part(m, source, rigid, labels, o).at("1").at("method"), "nearest");
+    EXPECT_EQ(labels, rigid);
 }
 
 TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNearestTheSources) {

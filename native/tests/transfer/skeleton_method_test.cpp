@@ -26,12 +26,12 @@ struct Side {
     std::vector<int> node_labels;
 };
 
-Side prepare(const fixtures::ShapeParams& params) {
+Side prepare(const fixtures::ShapeParams& params, const AnalysisOptions& analysis = {}) {
     Side s;
     s.shape = fixtures::make_shape(params);
     s.mesh = fixtures::to_mesh(s.shape);
     Report report;
-    s.analysed = analyse_mesh(s.mesh, AnalysisOptions{}, SkeletonOptions{}, Progress(), report);
+    s.analysed = analyse_mesh(s.mesh, analysis, SkeletonOptions{}, Progress(), report);
     s.triangle_labels = triangle_labels_from_polygons(s.mesh, s.shape.labels.ids);
     s.node_labels = majority_node_labels(s.analysed.skeleton, s.mesh, s.triangle_labels);
     return s;
@@ -43,6 +43,17 @@ fixtures::ShapeParams figure(int faces, uint32_t seed = 0, double pose = 0.0) {
     p.seed = seed;
     p.pose = pose;
     return p;
+}
+
+//! The chapter-5 refinement (refine_boundaries, off by default) places boundaries at MSP
+//! gradient maxima and along the MSP's cutting regions; it is checked on the MSP traced at every
+//! vertex, as the thesis computes it. With the default spacing (a quarter of the vertices traced
+//! on these 4k-vertex figures, the rest averaged) the self-transfer below reaches 0.965, not 0.99
+//! (docs/stages/transfer.md, "Assembled method: measured").
+AnalysisOptions every_vertex_traced() {
+    AnalysisOptions o;
+    o.msp_skip_hops = 0;
+    return o;
 }
 
 double accuracy(const Side& target, const std::vector<int>& triangle_labels) {
@@ -58,7 +69,7 @@ std::vector<int> transfer(const Side& s, const Side& t, const SkeletonTransferOp
 }  // namespace
 
 TEST(SkeletonMethod, TransferOfAFigureOntoItselfReturnsItsOwnLabels) {
-    const Side s = prepare(figure(8000));
+    const Side s = prepare(figure(8000), every_vertex_traced());
     SkeletonTransferOptions o;
     o.refine_boundaries = true;
     o.anchored_labels = false;
@@ -81,9 +92,9 @@ TEST(SkeletonMethod, RefinedBoundariesBeatNodeOwnerLabelsOnPosedFigures) {
     // On these generated figures the MSP-gradient maxima of 5.3 do not correspond between poses
     // (the ratio inference moves boundaries off), so the refinement is checked with the plain
     // link ratio (docs/stages/transfer.md, "Assembled method: measured").
-    const Side s = prepare(figure(8000));
+    const Side s = prepare(figure(8000), every_vertex_traced());
     for (const auto& [seed, pose] : std::vector<std::pair<uint32_t, double>>{{3, 0.5}, {1, 0.3}}) {
-        const Side t = prepare(figure(8000, seed, pose));
+        const Side t = prepare(figure(8000, seed, pose), every_vertex_traced());
         SkeletonTransferOptions on, off;
         on.refine_boundaries = true;
         on.volumetric_ratio = false;
@@ -150,9 +161,9 @@ TEST(AnchoredLabels, TransferOfAFigureOntoItselfReturnsItsOwnLabelsWithNoResidua
 }
 
 TEST(AnchoredLabels, BeatNodeOwnerLabelsOnPosedFigures) {
-    const Side s = prepare(figure(8000));
+    const Side s = prepare(figure(8000), every_vertex_traced());
     for (const auto& [seed, pose] : std::vector<std::pair<uint32_t, double>>{{3, 0.5}, {1, 0.3}}) {
-        const Side t = prepare(figure(8000, seed, pose));
+        const Side t = prepare(figure(8000, seed, pose), every_vertex_traced());
         SkeletonTransferOptions on, off;
         on.anchored_labels = true;
         off.anchored_labels = false;

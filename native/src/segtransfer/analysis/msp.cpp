@@ -327,7 +327,7 @@ SliceContour trace_slice(const Mesh& mesh, const MeshTopology& topo, int v, cons
 
 int msp_skip_hops_for(int vertex_count, int requested) {
     if (requested >= 0) return requested;
-    if (vertex_count < 8000) return 0;
+    if (vertex_count < 1000) return 0;
     if (vertex_count < 60000) return 1;
     return 2;
 }

@@ -63,7 +63,7 @@ MspValues compute_msp(const Mesh& mesh, const MeshTopology& topo, int directions
                       const Progress& progress, Report& report, int skip_hops = 0,
                       bool guided = false);
 
-//! The skip_hops analyse_surface uses: `requested` when >= 0, else 0 below 8000 vertices, 1
+//! The skip_hops analyse_surface uses: `requested` when >= 0, else 0 below 1000 vertices, 1
 //! below 60000, 2 above.
 int msp_skip_hops_for(int vertex_count, int requested);
 

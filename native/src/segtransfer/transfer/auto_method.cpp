@@ -257,8 +257,19 @@ nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_s
                                        {"area_ratio", ratio}};
     }
     if (weak.empty()) return parts;
-    for (size_t t = 0; t < labels.size() && t < rigid_labels.size(); ++t)
-        if (weak.count(labels[t]) || weak.count(rigid_labels[t])) labels[t] = rigid_labels[t];
+    std::vector<int> fallen = labels;
+    for (size_t t = 0; t < fallen.size() && t < rigid_labels.size(); ++t)
+        if (weak.count(fallen[t]) || weak.count(rigid_labels[t])) fallen[t] = rigid_labels[t];
+    if (options.fallback_needs_nearer_parts &&
+        share_distance(source_shares, part_area_shares(target, fallen)) >=
+            share_distance(source_shares, target_shares)) {
+        for (const int part : weak)
+            parts[std::to_string(part)] = {{"method", "skeleton"},
+                                           {"area_ratio", parts[std::to_string(part)]["area_ratio"]},
+                                           {"refused_fallback", true}};
+        return parts;
+    }
+    labels = std::move(fallen);
     return parts;
 }
 
