@@ -300,7 +300,12 @@ def run_cgal(exe, mesh, out, repeat, timeout):
 
 
 def stage_seconds(report):
-    return sum(s for k, s in report["seconds"].items() if k.startswith(("analysis.", "skeleton.")))
+    """Analysis + skeleton wall seconds: the report's "analysis_and_skeleton" (the stages overlap
+    since stop 30, so their sum would count the overlap twice), else the sum of the stages."""
+    seconds = report["seconds"]
+    if "analysis_and_skeleton" in seconds:
+        return seconds["analysis_and_skeleton"]
+    return sum(s for k, s in seconds.items() if k.startswith(("analysis.", "skeleton.")))
 
 
 def run_ours(exe, mesh, out, repeat, timeout):

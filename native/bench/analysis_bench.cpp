@@ -16,6 +16,7 @@
 #include "segtransfer/analysis/agd.h"
 #include "segtransfer/analysis/mesh_topology.h"
 #include "segtransfer/analysis/msp.h"
+#include "segtransfer/analysis/msp_gradient.h"
 
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -79,6 +80,25 @@ void BM_AnalysisMsp20k(benchmark::State& state) {
     state.counters["steps"] = static_cast<double>(values.steps);
 }
 BENCHMARK(BM_AnalysisMsp20k)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Repetitions(5)
+    ->ComputeStatistics("min", least)->ReportAggregatesOnly(true);
+
+void BM_AnalysisMspGradient20k(benchmark::State& state) {
+    const Input& in = biped20k();
+    tbb::global_control one_thread(tbb::global_control::max_allowed_parallelism, 1);
+    static const std::vector<double> msp = [&] {
+        Report report;
+        return compute_msp(in.mesh, in.topo, 16, Progress(), report, 1).perimeter;
+    }();
+    const double radius = 0.02 * in.topo.bbox_diagonal;  // analysis.gradient_radius's default
+    std::vector<double> gradient;
+    for (auto _ : state) {
+        gradient = compute_msp_gradient(in.mesh, in.topo, msp, radius, Progress(),
+                                        static_cast<int>(state.range(0)));
+        benchmark::DoNotOptimize(gradient.data());
+    }
+    state.counters["checksum"] = checksum(gradient);
+}
+BENCHMARK(BM_AnalysisMspGradient20k)->Arg(0)->Unit(benchmark::kMillisecond)->Repetitions(5)
     ->ComputeStatistics("min", least)->ReportAggregatesOnly(true);
 
 void BM_AnalysisAgd20k(benchmark::State& state) {

@@ -119,8 +119,9 @@ Skeletonised skeletonise(const std::string& path, const TransferOptions& o,
                          const Progress& progress, Report& report) {
     Skeletonised s;
     s.mesh = load_mesh(path, o.intake, report);
-    s.functions = analyse_surface(s.mesh, o.analysis, progress, report);
-    s.skeleton = extract_skeleton(s.mesh, s.functions, o.skeleton, progress, report);
+    SurfaceSkeleton analysed = analyse_and_extract(s.mesh, o.analysis, o.skeleton, progress, report);
+    s.functions = std::move(analysed.functions);
+    s.skeleton = std::move(analysed.skeleton);
     return s;
 }
 

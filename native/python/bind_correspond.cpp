@@ -31,16 +31,10 @@ StageOptions stage_options(const py::handle& options) {
     return o;
 }
 
-struct Skeletonised {
-    SurfaceFunctions functions;
-    Skeleton skeleton;
-};
+using Skeletonised = SurfaceSkeleton;
 
 Skeletonised skeletonise(const Mesh& mesh, const StageOptions& o, Report& report) {
-    Skeletonised s;
-    s.functions = analyse_surface(mesh, o.analysis, Progress(), report);
-    s.skeleton = extract_skeleton(mesh, s.functions, o.skeleton, Progress(), report);
-    return s;
+    return analyse_and_extract(mesh, o.analysis, o.skeleton, Progress(), report);
 }
 
 nlohmann::json match_json(const Mesh& source, const Mesh& target, const StageOptions& o,

@@ -223,3 +223,75 @@ TEST(Skeleton, PsbBluntEndIsNotForkedAtAFinerTriangulation) {
         EXPECT_LE(s.junctions, 2);
     }
 }
+
+TEST(Skeleton, AnalysingAndExtractingTogetherGivesWhatOneAfterTheOtherGives) {
+    // analyse_and_extract runs the shrink and contraction while the MSP gradient, AGD and
+    // feature are computed; the functions and the skeleton must be those of analyse_surface
+    // followed by extract_skeleton, in either numbering and with an earlier analysis reused.
+    fixtures::ShapeParams p;
+    p.target_faces = 6000;
+    p.pose = 0.4;
+    const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
+    for (const bool canonical : {false, true}) {
+        AnalysisOptions o;
+        o.canonical_order = canonical;
+        Report apart_report;
+        const SurfaceFunctions f = analyse_surface(m, o, Progress(), apart_report);
+        const Skeleton apart = extract_skeleton(m, f, SkeletonOptions{}, Progress(), apart_report);
+        AnalysisOptions spaced = o;
+        spaced.msp_skip_hops_offset = 1;
+        Report later_report;
+        const SurfaceFunctions g = analyse_surface(m, spaced, Progress(), later_report, &f);
+        const Skeleton later = extract_skeleton(m, g, SkeletonOptions{}, Progress(), later_report);
+        for (const bool reuse : {false, true}) {
+            Report report;
+            const SurfaceSkeleton together = analyse_and_extract(
+                m, reuse ? spaced : o, SkeletonOptions{}, Progress(), report, reuse ? &f : nullptr);
+            const SurfaceFunctions& want_f = reuse ? g : f;
+            const Skeleton& want = reuse ? later : apart;
+            const std::string what = std::string(canonical ? "canonical" : "file order") +
+                                     (reuse ? ", earlier analysis reused" : "");
+            EXPECT_EQ(together.functions.msp, want_f.msp) << what;
+            EXPECT_EQ(together.functions.msp_gradient, want_f.msp_gradient) << what;
+            EXPECT_EQ(together.functions.agd, want_f.agd) << what;
+            EXPECT_EQ(together.functions.feature, want_f.feature) << what;
+            ASSERT_EQ(together.skeleton.node_count(), want.node_count()) << what;
+            for (int n = 0; n < want.node_count(); ++n) {
+                EXPECT_EQ(together.skeleton.nodes[n].position, want.nodes[n].position) << what;
+                EXPECT_EQ(together.skeleton.nodes[n].vertices, want.nodes[n].vertices) << what;
+            }
+            ASSERT_EQ(together.skeleton.links.size(), want.links.size()) << what;
+            for (size_t l = 0; l < want.links.size(); ++l)
+                EXPECT_EQ(together.skeleton.links[l].nodes, want.links[l].nodes) << what;
+            EXPECT_GT(report.seconds("analysis_and_skeleton"), 0.0) << what;
+            EXPECT_GT(report.seconds("skeleton.contract"), 0.0) << what;
+            EXPECT_EQ(report.counter("skeleton.collapses"),
+                      (reuse ? later_report : apart_report).counter("skeleton.collapses"))
+                << what;
+        }
+    }
+}
+
+TEST(Skeleton, AnalysingAndExtractingTogetherCanBeCancelled) {
+    fixtures::ShapeParams p;
+    p.target_faces = 4000;
+    const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
+    auto token = std::make_shared<CancelToken>();
+    token->cancel();
+    Report report;
+    EXPECT_THROW(analyse_and_extract(m, AnalysisOptions{}, SkeletonOptions{}, Progress({}, token), report),
+                 CancelledError);
+    // A cancellation while the contraction runs beside the analysis: the contraction checks the
+    // token too, and both tasks end before the call returns.
+    int calls = 0;
+    auto late = std::make_shared<CancelToken>();
+    const Progress cancel_at_gradient(
+        [&](double, const std::string& what) {
+            ++calls;
+            if (what == "MSP gradient") late->cancel();
+        },
+        late);
+    EXPECT_THROW(analyse_and_extract(m, AnalysisOptions{}, SkeletonOptions{}, cancel_at_gradient, report),
+                 CancelledError);
+    EXPECT_GT(calls, 0);
+}

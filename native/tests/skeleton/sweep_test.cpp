@@ -253,7 +253,9 @@ TEST(Sweep, DISABLED_Shapes) {
 }
 
 TEST(Sweep, DISABLED_Timing) {
-    std::printf("| faces | topology | msp | msp_gradient | agd | feature | shrink | contract | links | total |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    // The stages as analyse_and_extract runs them (the shrink and contraction overlap the
+    // gradient, AGD and feature): "wall" is its whole time, "sum" the sum of the stages.
+    std::printf("| faces | topology | msp | msp_gradient | agd | feature | shrink | contract | links | sum | wall |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int faces : {5000, 20000, 80000, 200000}) {
         if (faces > std::atoi(env_or("SEGTRANSFER_MAX_FACES", "200000").c_str())) continue;
         fixtures::ShapeParams p;
@@ -262,18 +264,18 @@ TEST(Sweep, DISABLED_Timing) {
         const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
         Report report;
         const std::clock_t c0 = std::clock();
-        const SurfaceFunctions f = analyse_surface(m, analysis_options(), Progress(), report);
+        const SurfaceSkeleton result =
+            analyse_and_extract(m, analysis_options(), skeleton_options(), Progress(), report);
+        const Skeleton& s = result.skeleton;
         const std::clock_t c1 = std::clock();
-        const Skeleton s = extract_skeleton(m, f, skeleton_options(), Progress(), report);
-        const std::clock_t c2 = std::clock();
-        std::printf("   cpu seconds: analysis %.3f skeleton %.3f\n", double(c1 - c0) / CLOCKS_PER_SEC,
-                    double(c2 - c1) / CLOCKS_PER_SEC);
-        std::printf("| %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
+        std::printf("   cpu seconds: %.3f\n", double(c1 - c0) / CLOCKS_PER_SEC);
+        std::printf("| %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
                     m.triangle_count(), report.seconds("analysis.topology"), report.seconds("analysis.msp"),
                     report.seconds("analysis.msp_gradient"), report.seconds("analysis.agd"),
                     report.seconds("analysis.feature"), report.seconds("skeleton.shrink"),
                     report.seconds("skeleton.contract"), report.seconds("skeleton.links"),
-                    seconds_of(report, "analysis.") + seconds_of(report, "skeleton."));
+                    seconds_of(report, "analysis.") + seconds_of(report, "skeleton."),
+                    report.seconds("analysis_and_skeleton"));
         std::printf("   msp steps/vertex %.0f, collapses %.0f, nodes %d\n",
                     report.counter("analysis.msp_steps") / m.vertex_count(),
                     report.counter("skeleton.collapses"), s.node_count());

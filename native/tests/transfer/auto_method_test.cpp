@@ -289,6 +289,13 @@ TEST(AutoMethod, APartFallbackThatPutsThePartAreasFartherFromTheSourcesIsRefused
     EXPECT_TRUE(parts.at("1").at("refused_fallback").get<bool>());
     EXPECT_DOUBLE_EQ(parts.at("1").at("area_ratio").get<double>(), 0.0);
     EXPECT_FALSE(parts.at("0").contains("refused_fallback"));
+    // The measure can be given (the pipeline's: part areas + thicknesses): one by which the
+    // fallback comes nearer lets it through.
+    labels = skeleton;
+    const LabelFarness prefers_rigid = [&](const std::vector<int>& l) { return l == rigid ? 0.0 : 1.0; };
+    EXPECT_EQ(fall_back_per_part(m, source, rigid, labels, o, prefers_rigid).at("1").at("method"),
+              "nearest");
+    EXPECT_EQ(labels, rigid);
     // Without the check the fallback goes through.
     o.fallback_needs_nearer_parts = false;
     labels = skeleton;

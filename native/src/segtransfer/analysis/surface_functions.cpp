@@ -7,6 +7,8 @@
 #include "segtransfer/analysis/msp_gradient.h"
 #include "segtransfer/core/errors.h"
 
+#include <tbb/task_group.h>
+
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -15,10 +17,42 @@ namespace segtransfer {
 
 namespace {
 
-// The MSP and its gradient of `mesh` as it is numbered, into `out` (whose topology is that of
-// `mesh`).
+// analyse_surface's `after_msp`, run on another task while the caller goes on. wait() rethrows
+// its exception; the destructor waits too (ignoring it) when the caller leaves by an exception,
+// so the task never outlives what it reads.
+class AfterMspTask {
+public:
+    explicit AfterMspTask(const AfterMsp& hook) : hook_(hook) {}
+    AfterMspTask(const AfterMspTask&) = delete;
+    AfterMspTask& operator=(const AfterMspTask&) = delete;
+    ~AfterMspTask() {
+        if (!running_) return;
+        try {
+            group_.wait();
+        } catch (...) {  // the caller's own exception is already on its way
+        }
+    }
+    void start(const Mesh& working, const SurfaceFunctions& so_far) {
+        if (!hook_) return;
+        running_ = true;
+        group_.run([this, &working, &so_far] { hook_(working, so_far); });
+    }
+    void wait() {
+        if (!running_) return;
+        running_ = false;
+        group_.wait();
+    }
+
+private:
+    const AfterMsp& hook_;
+    tbb::task_group group_;
+    bool running_ = false;
+};
+
+// The MSP and its gradient of `mesh` as it is numbered, into `out` (whose topology, normals
+// and areas are those of `mesh`); `after` is started between the two.
 void analyse_msp(const Mesh& mesh, const AnalysisOptions& options, const Progress& progress,
-                 Report& report, SurfaceFunctions& out) {
+                 Report& report, SurfaceFunctions& out, AfterMspTask& after) {
     const MeshTopology& topo = out.topology;
     progress.report(0.0, "MSP");
     const int hops = std::max(
@@ -36,6 +70,7 @@ void analyse_msp(const Mesh& mesh, const AnalysisOptions& options, const Progres
         report.set_counter("analysis.msp_unresolved_vertices", msp.unresolved_vertices);
         report.set_counter("analysis.msp_steps", static_cast<double>(msp.steps));
     }
+    after.start(mesh, out);
     progress.report(0.6, "MSP gradient");
     {
         StageTimer timer(report, "analysis.msp_gradient");
@@ -53,8 +88,10 @@ void analyse_msp(const Mesh& mesh, const AnalysisOptions& options, const Progres
 
 // The functions of `mesh` as it is numbered (greedy choices follow the vertex order).
 SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& options,
-                                  const Progress& progress, Report& report) {
+                                  const Progress& progress, Report& report,
+                                  const AfterMsp& after_msp) {
     SurfaceFunctions out;
+    AfterMspTask after(after_msp);
     {
         StageTimer timer(report, "analysis.topology");
         out.topology = build_topology(mesh);
@@ -70,7 +107,7 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
                     std::to_string(degenerate) +
                         " vertices have no normal (isolated, or only in zero-area faces)",
                     "mesh");
-    analyse_msp(mesh, options, progress, report, out);
+    analyse_msp(mesh, options, progress, report, out, after);
     progress.report(0.7, "AGD");
     {
         StageTimer timer(report, "analysis.agd");
@@ -86,6 +123,7 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
     }
     report.set_counter("analysis.vertices", mesh.vertex_count());
     report.set_counter("analysis.components", topo.component_count);
+    after.wait();
     progress.report(1.0, "analysis done");
     return out;
 }
@@ -99,7 +137,7 @@ CanonicalOrder working_order(const Mesh& mesh, const AnalysisOptions& options) {
 // `earlier` with its MSP and gradient computed anew by `options` (see analyse_surface).
 SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
                                const Progress& progress, Report& report,
-                               const SurfaceFunctions& earlier) {
+                               const SurfaceFunctions& earlier, const AfterMsp& after_msp) {
     const int n = mesh.vertex_count();
     if (earlier.canonical != options.canonical_order || static_cast<int>(earlier.agd.size()) != n ||
         static_cast<int>(earlier.topology.vertex_normals.size()) != n)
@@ -107,7 +145,9 @@ SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
     SurfaceFunctions out = earlier;
     const CanonicalOrder order = working_order(mesh, options);
     if (order.identity) {
-        analyse_msp(mesh, options, progress, report, out);
+        AfterMspTask after(after_msp);
+        analyse_msp(mesh, options, progress, report, out, after);
+        after.wait();
     } else {
         const Mesh renumbered = renumber_mesh(mesh, order);
         SurfaceFunctions c;
@@ -115,7 +155,11 @@ SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
             StageTimer timer(report, "analysis.topology");
             c.topology = build_topology(renumbered);
         }
-        analyse_msp(renumbered, options, progress, report, c);
+        c.normals = c.topology.vertex_normals;
+        c.vertex_areas = c.topology.vertex_areas;
+        AfterMspTask after(after_msp);
+        analyse_msp(renumbered, options, progress, report, c, after);
+        after.wait();
         out.msp = to_mesh_order(c.msp, order);
         out.msp_depth = to_mesh_order(c.msp_depth, order);
         out.msp_inscribed = to_mesh_order(c.msp_inscribed, order);
@@ -129,7 +173,7 @@ SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
 
 SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
                                  const Progress& progress, Report& report,
-                                 const SurfaceFunctions* earlier) {
+                                 const SurfaceFunctions* earlier, const AfterMsp& after_msp) {
     if (mesh.triangle_count() == 0 || mesh.vertex_count() == 0)
         throw InputError("analysis: the mesh has no triangles");
     if (options.slice_directions < 1 || options.slice_directions > 360)
@@ -137,16 +181,17 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
                          std::to_string(options.slice_directions));
     if (!(options.gradient_radius > 0.0))
         throw InputError("option 'analysis.gradient_radius' must be positive");
-    if (earlier) return reanalyse_msp(mesh, options, progress, report, *earlier);
+    if (earlier) return reanalyse_msp(mesh, options, progress, report, *earlier, after_msp);
     // With canonical_order computed on the mesh in its canonical numbering and put back in the
     // mesh's order: the sampling choices (traced MSP vertices, AGD sources, slice frames) and
     // every floating-point sum then follow the geometry, not the file's vertex and triangle order.
     const CanonicalOrder order = working_order(mesh, options);
     SurfaceFunctions out =
-        order.identity ? analyse_in_order(mesh, options, progress, report)
-                       : renumber_functions(
-                             analyse_in_order(renumber_mesh(mesh, order), options, progress, report),
-                             order, false, mesh);
+        order.identity
+            ? analyse_in_order(mesh, options, progress, report, after_msp)
+            : renumber_functions(analyse_in_order(renumber_mesh(mesh, order), options, progress,
+                                                  report, after_msp),
+                                 order, false, mesh);
     out.canonical = options.canonical_order;
     return out;
 }

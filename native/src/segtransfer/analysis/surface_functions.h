@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <vector>
 
 namespace segtransfer {
@@ -20,7 +21,7 @@ struct AnalysisOptions {
     int slice_directions = 16;     //!< MSP slice planes per vertex, 180/n degrees apart (thesis 3.1)
     double gradient_radius = 0.02; //!< MSP gradient neighbourhood radius / bounding-box diagonal (3.2)
     int agd_samples = 48;          //!< AGD geodesic sources (farthest-point sampled); 0 = exact
-    int msp_skip_hops = -1;        //!< MSP traced over all slice_directions at vertices more than this many edges apart only (see msp_guided for the others); 0 = every vertex; -1 = by size (0 below 8k vertices, 1 below 60k, else 2)
+    int msp_skip_hops = -1;        //!< MSP traced over all slice_directions at vertices more than this many edges apart only (see msp_guided for the others); 0 = every vertex; -1 = by size (0 below 1000 vertices, 1 below 60k, else 2)
     int msp_skip_hops_offset = 0;  //!< added to the hops msp_skip_hops gives (by size or as set; the sum at least 0): the second opinion's later draws (skeleton_transfer.draws) trace more widely spaced vertices, a cheaper and different sample of the same surface
     bool msp_guided = false;       //!< with msp_skip_hops > 0, the vertices between the fully traced ones are traced too, over only the minimum slice planes of their ring neighbours already done (about 2 planes instead of slice_directions; all of them where none closes), instead of taking their traced neighbours' mean: closer to tracing every vertex, at about twice the MSP time of the mean (docs/stages/analysis.md)
     bool canonical_order = false;  //!< analyse (and extract the skeleton) on the mesh numbered from an extremity along the surface (canonical_order.h): the result no longer depends on the vertex and face order of the file
@@ -69,8 +70,17 @@ SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOr
 //! normals, areas, AGD and dihedral feature do not depend on the MSP options and are copied,
 //! so the result is the same as without `earlier` (std::logic_error when `earlier` is of
 //! another mesh or numbering).
+//!
+//! `after_msp`, when given, is called once the MSP is known, with the mesh in the numbering the
+//! functions are computed in (its canonical one with canonical_order) and the functions so far
+//! in that numbering (topology, normals, vertex_areas, msp, msp_depth, msp_inscribed); it runs
+//! on another task while the MSP gradient, AGD and dihedral feature are computed, so it must
+//! only read them and must not touch `report` or report progress (checking for cancellation is
+//! fine). analyse_surface returns after it; its exception, if any, is rethrown.
+using AfterMsp = std::function<void(const Mesh& working, const SurfaceFunctions& so_far)>;
 SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& options,
                                  const Progress& progress, Report& report,
-                                 const SurfaceFunctions* earlier = nullptr);
+                                 const SurfaceFunctions* earlier = nullptr,
+                                 const AfterMsp& after_msp = {});
 
 }  // namespace segtransfer

@@ -270,4 +270,18 @@ CurveGraph contract_to_curve(const Mesh& mesh, const std::vector<Vec3>& shrunk, 
     return c.graph();
 }
 
+Contraction contract_surface(const Mesh& mesh, const SurfaceFunctions& functions,
+                             const SkeletonOptions& options, const Progress& progress, Report& report) {
+    Contraction out;
+    {
+        StageTimer timer(report, "skeleton.shrink");
+        out.shrunk = shrink_by_msp(mesh, functions, options.shrink_smoothing_iterations);
+    }
+    progress.check();
+    StageTimer timer(report, "skeleton.contract");
+    out.graph = contract_to_curve(mesh, out.shrunk, options.shape_weight, options.sampling_weight,
+                                  progress, report);
+    return out;
+}
+
 }  // namespace segtransfer

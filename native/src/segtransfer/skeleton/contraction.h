@@ -7,6 +7,7 @@
 #include "segtransfer/core/mesh.h"
 #include "segtransfer/core/progress.h"
 #include "segtransfer/core/report.h"
+#include "segtransfer/skeleton/skeleton.h"
 
 #include <vector>
 
@@ -31,5 +32,15 @@ struct CurveGraph {
 //! The result has one node per surviving vertex, joined by the remaining (triangle-free) edges.
 CurveGraph contract_to_curve(const Mesh& mesh, const std::vector<Vec3>& shrunk, double shape_weight,
                              double sampling_weight, const Progress& progress, Report& report);
+
+//! The first two steps of extract_skeleton: the shrunk points and their contraction. They need
+//! only the topology, normals and MSP values of `functions`. Report: seconds under
+//! "skeleton.shrink" and "skeleton.contract". Checks for cancellation but reports no progress.
+struct Contraction {
+    std::vector<Vec3> shrunk;
+    CurveGraph graph;
+};
+Contraction contract_surface(const Mesh& mesh, const SurfaceFunctions& functions,
+                             const SkeletonOptions& options, const Progress& progress, Report& report);
 
 }  // namespace segtransfer

@@ -547,20 +547,19 @@ Skeleton finish(const Work& w, int vertex_count) {
 
 // The skeleton of `mesh` as it is numbered (the contraction's order and its ties, the node
 // numbering and every sum follow the vertex order).
+// `contracted`: contract_surface(mesh, f, options) computed beforehand (else it is computed here).
 Skeleton extract_in_order(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOptions& options,
-                          const Progress& progress, Report& report) {
+                          const Progress& progress, Report& report, Contraction* contracted) {
     const int nv = mesh.vertex_count();
     Work w;
-    std::vector<Vec3> shrunk;
-    {
-        StageTimer timer(report, "skeleton.shrink");
-        shrunk = shrink_by_msp(mesh, f, options.shrink_smoothing_iterations);
+    Contraction computed;
+    if (!contracted) {
+        progress.report(0.2, "skeleton: contraction");
+        computed = contract_surface(mesh, f, options, progress, report);
+        contracted = &computed;
     }
-    progress.report(0.2, "skeleton: contraction");
-    {
-        StageTimer timer(report, "skeleton.contract");
-        w.g = contract_to_curve(mesh, shrunk, options.shape_weight, options.sampling_weight, progress, report);
-    }
+    const std::vector<Vec3>& shrunk = contracted->shrunk;
+    w.g = std::move(contracted->graph);
     progress.check();
     progress.report(0.7, "skeleton: links");
     Skeleton s;
@@ -610,38 +609,74 @@ Skeleton extract_in_order(const Mesh& mesh, const SurfaceFunctions& f, const Ske
     return s;
 }
 
-}  // namespace
+void check_skeleton_options(const Mesh& mesh, const SkeletonOptions& options) {
+    if (mesh.vertex_count() == 0 || mesh.triangle_count() == 0)
+        throw InputError("skeleton: the mesh has no triangles");
+    if (!(options.node_spacing > 0.0)) throw InputError("option 'skeleton.node_spacing' must be positive");
+    if (options.prune_rounds < 0 || options.link_smoothing_iterations < 0 ||
+        options.shrink_smoothing_iterations < 0)
+        throw InputError("skeleton: iteration counts must not be negative");
+}
 
-Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOptions& options,
-                          const Progress& progress, Report& report) {
+// extract_skeleton; `contracted` as for extract_in_order, of the mesh in the numbering the
+// functions were computed in (the canonical one when f.canonical).
+Skeleton extract(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOptions& options,
+                 const Progress& progress, Report& report, Contraction* contracted) {
     const int nv = mesh.vertex_count();
-    if (nv == 0 || mesh.triangle_count() == 0) throw InputError("skeleton: the mesh has no triangles");
+    check_skeleton_options(mesh, options);
     if (static_cast<int>(f.msp.size()) != nv || static_cast<int>(f.normals.size()) != nv ||
         static_cast<int>(f.msp_inscribed.size()) != nv ||
         f.topology.vertex_component.size() != static_cast<size_t>(nv))
         throw InputError("skeleton: the surface functions were computed on another mesh (" +
                          std::to_string(f.msp.size()) + " values for " + std::to_string(nv) +
                          " vertices)");
-    if (!(options.node_spacing > 0.0)) throw InputError("option 'skeleton.node_spacing' must be positive");
-    if (options.prune_rounds < 0 || options.link_smoothing_iterations < 0 ||
-        options.shrink_smoothing_iterations < 0)
-        throw InputError("skeleton: iteration counts must not be negative");
     // With functions from the canonical numbering (AnalysisOptions::canonical_order) the
     // skeleton is extracted on it too, so the collapse order, its ties and the node numbering
     // follow the geometry; the nodes' vertices are then put back in the mesh's numbering.
-    if (!f.canonical) return extract_in_order(mesh, f, options, progress, report);
+    if (!f.canonical) return extract_in_order(mesh, f, options, progress, report, contracted);
     const CanonicalOrder order = canonical_order(mesh);
-    if (order.identity) return extract_in_order(mesh, f, options, progress, report);
+    if (order.identity) return extract_in_order(mesh, f, options, progress, report, contracted);
     const Mesh canonical = renumber_mesh(mesh, order);
     SurfaceFunctions g = renumber_functions(f, order, true, canonical);
     g.canonical = true;
-    Skeleton s = extract_in_order(canonical, g, options, progress, report);
+    Skeleton s = extract_in_order(canonical, g, options, progress, report, contracted);
     for (SkeletonNode& node : s.nodes) {
         for (int& v : node.vertices) v = order.vertex[v];
         std::sort(node.vertices.begin(), node.vertices.end());
     }
     s.vertex_node = to_mesh_order(s.vertex_node, order);
     return s;
+}
+
+}  // namespace
+
+Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOptions& options,
+                          const Progress& progress, Report& report) {
+    return extract(mesh, f, options, progress, report, nullptr);
+}
+
+SurfaceSkeleton analyse_and_extract(const Mesh& mesh, const AnalysisOptions& analysis,
+                                    const SkeletonOptions& options, const Progress& progress,
+                                    Report& report, const SurfaceFunctions* earlier) {
+    StageTimer total(report, "analysis_and_skeleton");
+    check_skeleton_options(mesh, options);
+    // The contraction, on the mesh in the analysis' numbering, while the analysis goes on; its
+    // report is kept apart (a Report is not thread-safe) and merged afterwards.
+    Report contraction_report;
+    Contraction contraction;
+    bool contracted = false;
+    SurfaceSkeleton out;
+    out.functions = analyse_surface(
+        mesh, analysis, progress, report, earlier,
+        [&](const Mesh& working, const SurfaceFunctions& so_far) {
+            contraction = contract_surface(working, so_far, options, progress, contraction_report);
+            contracted = true;
+        });
+    report.merge(contraction_report);
+    progress.check();
+    out.skeleton = extract(mesh, out.functions, options, progress, report,
+                           contracted ? &contraction : nullptr);
+    return out;
 }
 
 }  // namespace segtransfer

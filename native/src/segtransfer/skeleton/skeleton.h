@@ -74,6 +74,20 @@ struct Skeleton {
 Skeleton extract_skeleton(const Mesh& mesh, const SurfaceFunctions& functions,
                           const SkeletonOptions& options, const Progress& progress, Report& report);
 
+//! A mesh's surface functions and its skeleton.
+struct SurfaceSkeleton {
+    SurfaceFunctions functions;
+    Skeleton skeleton;
+};
+
+//! analyse_surface (with `earlier` as there) and then extract_skeleton, the same result, with
+//! the skeleton's shrink and contraction (which need only the MSP; the contraction runs on one
+//! core) computed while the MSP gradient, AGD and dihedral feature are. The stage seconds then
+//! overlap; the report's "analysis_and_skeleton" is the wall time of the whole.
+SurfaceSkeleton analyse_and_extract(const Mesh& mesh, const AnalysisOptions& analysis,
+                                    const SkeletonOptions& options, const Progress& progress,
+                                    Report& report, const SurfaceFunctions* earlier = nullptr);
+
 //! {"nodes": [{"position": [x, y, z], "radius": r, "vertices": [...]}, ...],
 //!  "links": [{"nodes": [...]}, ...]}
 nlohmann::json skeleton_to_json(const Skeleton& skeleton);

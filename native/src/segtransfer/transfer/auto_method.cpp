@@ -242,7 +242,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
 
 nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_shares,
                                   const std::vector<int>& rigid_labels, std::vector<int>& labels,
-                                  const AutoOptions& options) {
+                                  const AutoOptions& options, const LabelFarness& farness) {
     nlohmann::json parts = nlohmann::json::object();
     if (!(options.max_part_ratio > 0)) return parts;
     const AreaShares target_shares = part_area_shares(target, labels);
@@ -260,9 +260,11 @@ nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_s
     std::vector<int> fallen = labels;
     for (size_t t = 0; t < fallen.size() && t < rigid_labels.size(); ++t)
         if (weak.count(fallen[t]) || weak.count(rigid_labels[t])) fallen[t] = rigid_labels[t];
-    if (options.fallback_needs_nearer_parts &&
-        share_distance(source_shares, part_area_shares(target, fallen)) >=
-            share_distance(source_shares, target_shares)) {
+    const LabelFarness by_areas = [&](const std::vector<int>& l) {
+        return share_distance(source_shares, part_area_shares(target, l));
+    };
+    const LabelFarness& far = farness ? farness : by_areas;
+    if (options.fallback_needs_nearer_parts && far(fallen) >= far(labels)) {
         for (const int part : weak)
             parts[std::to_string(part)] = {{"method", "skeleton"},
                                            {"area_ratio", parts[std::to_string(part)]["area_ratio"]},

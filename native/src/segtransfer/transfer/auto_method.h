@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <map>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,7 @@ struct AutoOptions {
     double max_part_ratio = 3.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
     bool compare_below_matched = true;  //!< a skeleton result below min_matched_share is still kept, on a loose rigid fit with plausible part areas, when its part thicknesses are nearer the source's than the rigid result's by at least min_thickness_gain and its part areas + thickness_weight x thicknesses are no farther (false: refused outright)
     double min_thickness_gain = 0.03;  //!< see compare_below_matched and compare_when_tight (ln units, thickness.h)
-    bool fallback_needs_nearer_parts = true;  //!< the per-part fallback (max_part_ratio) is kept only when it brings the result's part areas nearer the source's (total variation); otherwise the skeleton result stays whole
+    bool fallback_needs_nearer_parts = true;  //!< the per-part fallback (max_part_ratio) is kept only when it brings the result's part areas + thickness_weight x part thicknesses nearer the source's; otherwise the skeleton result stays whole
     bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (matched share and part areas as above) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
@@ -149,12 +150,15 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
 //! Per-part fallback (options.max_part_ratio > 0): where the skeleton result gives a part an
 //! implausible area (its share against the source's outside [1/ratio, ratio]), the triangles
 //! that either result puts in that part take the rigid result's labels; with
-//! options.fallback_needs_nearer_parts only when that lowers the share distance of the whole
-//! labelling from the source's. Returns, per source part, {"method", "area_ratio"} for the
+//! options.fallback_needs_nearer_parts only when that brings the whole labelling nearer the
+//! source's parts by `farness` (per-triangle labels -> distance from the source's parts; the
+//! pipeline's is part areas + thickness_weight x part thicknesses; empty: the part-area
+//! distance from `source_shares`). Returns, per source part, {"method", "area_ratio"} for the
 //! report (method "skeleton" for every part when the fallback was refused, with
 //! "refused_fallback": true on the weak ones); `labels` (the skeleton result) is changed in place.
+using LabelFarness = std::function<double(const std::vector<int>&)>;
 nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_shares,
                                   const std::vector<int>& rigid_labels, std::vector<int>& labels,
-                                  const AutoOptions& options);
+                                  const AutoOptions& options, const LabelFarness& farness = {});
 
 }  // namespace segtransfer

@@ -567,7 +567,12 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         result.alternatives["skeleton"] = polygon_labels_from_triangles(target, skel.triangle_labels);
     if (choice.method != "skeleton") return std::move(rigid.triangle_labels);
     nlohmann::json parts =
-        fall_back_per_part(target, shares, rigid.triangle_labels, skel.triangle_labels, ao);
+        fall_back_per_part(target, shares, rigid.triangle_labels, skel.triangle_labels, ao,
+                           [&](const std::vector<int>& candidate) {
+                               const RealizationScore s = judge(body, candidate);
+                               return judged_distance(s.share_distance, s.thickness_distance,
+                                                      options.skeleton_transfer.thickness_weight);
+                           });
     int fallen = 0;
     for (auto& [part, decision] : parts.items()) {
         if (decision["method"] == "nearest") ++fallen;

@@ -16,11 +16,7 @@ namespace segtransfer {
 AnalysedMesh analyse_mesh(const Mesh& mesh, const AnalysisOptions& analysis,
                           const SkeletonOptions& skeleton, const Progress& progress, Report& report,
                           const SurfaceFunctions* earlier) {
-    AnalysedMesh out;
-    out.functions = analyse_surface(mesh, analysis, progress, report, earlier);
-    progress.check();
-    out.skeleton = extract_skeleton(mesh, out.functions, skeleton, progress, report);
-    return out;
+    return analyse_and_extract(mesh, analysis, skeleton, progress, report, earlier);
 }
 
 namespace {

@@ -68,10 +68,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_
                                                 cutting_region, cylinder, snakes, labels_out)
 
 //! One side of the method, computed once per mesh (the source is reused for every target).
-struct AnalysedMesh {
-    SurfaceFunctions functions;
-    Skeleton skeleton;
-};
+using AnalysedMesh = SurfaceSkeleton;
 
 //! Analysis + skeleton of one mesh; `earlier`: see analyse_surface (the same result, less work).
 AnalysedMesh analyse_mesh(const Mesh& mesh, const AnalysisOptions& analysis,
