@@ -360,7 +360,7 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
             AnalysisOptions a = defaults.analysis;
             a.canonical_order = flipped != a.canonical_order;
             Report r;
-            return analyse_mesh(m, a, defaults.skeleton, Progress(), r);
+            return analyse_and_extract(m, a, defaults.skeleton, Progress(), r);
         };
         const AnalysedMesh s = analysis(source, source_flipped), t = analysis(posed, !source_flipped);
         const auto& tri = source_triangle_labels;

@@ -221,7 +221,8 @@ TEST(CuttingRegion, AtJunctionsOfAGeneratedFigureTheBandsStayNearTheirBoundaries
     const fixtures::Shape shape = fixtures::make_shape(params);
     const Mesh m = fixtures::to_mesh(shape);
     Report report;
-    const AnalysedMesh a = analyse_mesh(m, AnalysisOptions{}, SkeletonOptions{}, Progress(), report);
+    const AnalysedMesh a =
+        analyse_and_extract(m, AnalysisOptions{}, SkeletonOptions{}, Progress(), report);
     const auto& topo = a.functions.topology;
     std::vector<int> labels(m.triangle_count());
     for (int t = 0; t < m.triangle_count(); ++t) labels[t] = shape.labels.ids[m.triangle_polygon[t]];

@@ -31,7 +31,7 @@ Side prepare(const fixtures::ShapeParams& params, const AnalysisOptions& analysi
     s.shape = fixtures::make_shape(params);
     s.mesh = fixtures::to_mesh(s.shape);
     Report report;
-    s.analysed = analyse_mesh(s.mesh, analysis, SkeletonOptions{}, Progress(), report);
+    s.analysed = analyse_and_extract(s.mesh, analysis, SkeletonOptions{}, Progress(), report);
     s.triangle_labels = triangle_labels_from_polygons(s.mesh, s.shape.labels.ids);
     s.node_labels = majority_node_labels(s.analysed.skeleton, s.mesh, s.triangle_labels);
     return s;

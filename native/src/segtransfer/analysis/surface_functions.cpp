@@ -128,12 +128,6 @@ SurfaceFunctions analyse_in_order(const Mesh& mesh, const AnalysisOptions& optio
     return out;
 }
 
-// The numbering the functions are computed in: with `canonical_order` the mesh's canonical
-// numbering (identity when the mesh is numbered so already), else the mesh's own (identity).
-CanonicalOrder working_order(const Mesh& mesh, const AnalysisOptions& options) {
-    return options.canonical_order ? canonical_order(mesh) : CanonicalOrder{};
-}
-
 // `earlier` with its MSP and gradient computed anew by `options` (see analyse_surface).
 SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
                                const Progress& progress, Report& report,
@@ -143,27 +137,23 @@ SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
         static_cast<int>(earlier.topology.vertex_normals.size()) != n)
         throw std::logic_error("analyse_surface: the earlier analysis is of another mesh or numbering");
     SurfaceFunctions out = earlier;
-    const CanonicalOrder order = working_order(mesh, options);
-    if (order.identity) {
+    if (!out.working) {  // the mesh's own numbering
         AfterMspTask after(after_msp);
         analyse_msp(mesh, options, progress, report, out, after);
         after.wait();
-    } else {
-        const Mesh renumbered = renumber_mesh(mesh, order);
+    } else {  // the canonical numbering and topology `earlier` worked in
+        const CanonicalWorking& w = *out.working;
         SurfaceFunctions c;
-        {
-            StageTimer timer(report, "analysis.topology");
-            c.topology = build_topology(renumbered);
-        }
+        c.topology = w.topology;
         c.normals = c.topology.vertex_normals;
         c.vertex_areas = c.topology.vertex_areas;
         AfterMspTask after(after_msp);
-        analyse_msp(renumbered, options, progress, report, c, after);
+        analyse_msp(w.mesh, options, progress, report, c, after);
         after.wait();
-        out.msp = to_mesh_order(c.msp, order);
-        out.msp_depth = to_mesh_order(c.msp_depth, order);
-        out.msp_inscribed = to_mesh_order(c.msp_inscribed, order);
-        out.msp_gradient = to_mesh_order(c.msp_gradient, order);
+        out.msp = to_mesh_order(c.msp, w.order);
+        out.msp_depth = to_mesh_order(c.msp_depth, w.order);
+        out.msp_inscribed = to_mesh_order(c.msp_inscribed, w.order);
+        out.msp_gradient = to_mesh_order(c.msp_gradient, w.order);
     }
     progress.report(1.0, "analysis done");
     return out;
@@ -185,19 +175,28 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
     // With canonical_order computed on the mesh in its canonical numbering and put back in the
     // mesh's order: the sampling choices (traced MSP vertices, AGD sources, slice frames) and
     // every floating-point sum then follow the geometry, not the file's vertex and triangle order.
-    const CanonicalOrder order = working_order(mesh, options);
-    SurfaceFunctions out =
-        order.identity
-            ? analyse_in_order(mesh, options, progress, report, after_msp)
-            : renumber_functions(analyse_in_order(renumber_mesh(mesh, order), options, progress,
-                                                  report, after_msp),
-                                 order, false, mesh);
+    // The numbering the functions are computed in: with canonical_order the mesh's canonical
+    // numbering (identity when the mesh is numbered so already), else the mesh's own.
+    CanonicalOrder order = options.canonical_order ? canonical_order(mesh) : CanonicalOrder{};
+    SurfaceFunctions out;
+    if (order.identity) {
+        out = analyse_in_order(mesh, options, progress, report, after_msp);
+    } else {
+        auto working = std::make_shared<CanonicalWorking>();
+        working->mesh = renumber_mesh(mesh, order);
+        working->order = std::move(order);
+        SurfaceFunctions c = analyse_in_order(working->mesh, options, progress, report, after_msp);
+        out = renumber_functions(c, working->order, false, mesh);
+        working->topology = std::move(c.topology);
+        out.working = std::move(working);
+    }
     out.canonical = options.canonical_order;
     return out;
 }
 
 SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOrder& order,
-                                    bool to_canonical, const Mesh& renumbered) {
+                                    bool to_canonical, const Mesh& renumbered,
+                                    const MeshTopology* topology) {
     auto permute = [&](const auto& values) {
         return to_canonical ? to_canonical_order(values, order) : to_mesh_order(values, order);
     };
@@ -213,7 +212,7 @@ SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOr
     out.concavity = permute(f.concavity);
     out.normals = permute(f.normals);
     out.vertex_areas = permute(f.vertex_areas);
-    out.topology = build_topology(renumbered);
+    out.topology = topology ? *topology : build_topology(renumbered);
     return out;
 }
 

@@ -3,6 +3,7 @@
 //! The analysis stage (thesis chapter 3): per-vertex MSP, MSP gradient, AGD and dihedral
 //! feature, computed once per mesh and used by the skeleton, correspondence and transfer.
 
+#include "segtransfer/analysis/canonical_order.h"
 #include "segtransfer/analysis/mesh_topology.h"
 #include "segtransfer/core/mesh.h"
 #include "segtransfer/core/progress.h"
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace segtransfer {
@@ -32,6 +34,15 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_direction
                                                 canonical_order)
 
 //! Per-vertex functions of one mesh; every vector has one entry per mesh vertex.
+//! The mesh in the canonical numbering a canonical analysis worked in (when that is not the
+//! mesh's own), with its topology: kept with the functions so that the skeleton extraction and
+//! a later analysis reusing them (analyse_surface's `earlier`) do not number and build it again.
+struct CanonicalWorking {
+    CanonicalOrder order;
+    Mesh mesh;
+    MeshTopology topology;
+};
+
 struct SurfaceFunctions {
     std::vector<double> msp;           //!< minimum slice perimeter, mesh units (3.1)
     std::vector<double> msp_depth;     //!< inward thickness in the minimum slice (+inf: none)
@@ -45,6 +56,7 @@ struct SurfaceFunctions {
     std::vector<double> vertex_areas;  //!< a third of the area of the vertex's triangles
     MeshTopology topology;             //!< adjacency of the mesh (in its own numbering)
     bool canonical = false;            //!< computed on the canonical numbering (AnalysisOptions::canonical_order); extract_skeleton then uses it too
+    std::shared_ptr<const CanonicalWorking> working;  //!< with `canonical`, that numbering, unless it is the mesh's own (null)
 
     //! Radius of the circle whose perimeter is the MSP of v.
     double msp_radius(int v) const { return msp[v] / (2.0 * M_PI); }
@@ -57,13 +69,13 @@ struct SurfaceFunctions {
 //! "analysis.msp_gradient", "analysis.agd", "analysis.feature"; warnings msp_open_contour,
 //! msp_unresolved, analysis_degenerate_normals. Throws InputError for a mesh without
 //! triangles, CancelledError when cancelled.
-struct CanonicalOrder;
-
 //! `f` with every per-vertex function permuted by `order`: into the canonical numbering
 //! (`to_canonical`) or back into the mesh's; the topology is built from `renumbered`, the mesh
-//! in the numbering of the result.
+//! in the numbering of the result, unless `topology` (of `renumbered`) is given. `working` is
+//! not carried over.
 SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOrder& order,
-                                    bool to_canonical, const Mesh& renumbered);
+                                    bool to_canonical, const Mesh& renumbered,
+                                    const MeshTopology* topology = nullptr);
 
 //! With `earlier` (analyse_surface of the same mesh with the same canonical_order and
 //! agd_samples, other MSP options), only the MSP and its gradient are computed: the topology,

@@ -11,8 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include <map>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -49,6 +49,10 @@ AreaShares part_area_shares(const std::vector<double>& areas, const std::vector<
 
 //! Total variation distance between two share maps (0 = same areas, 1 = disjoint).
 double share_distance(const AreaShares& a, const AreaShares& b);
+
+//! How far a labelling (per triangle) of a target is from the source's parts; the pipeline's
+//! measure is judged_distance of its part areas and thicknesses.
+using LabelFarness = std::function<double(const std::vector<int>&)>;
 
 //! How one realization of the skeleton chain (pipeline.cpp: one pair of vertex numberings)
 //! compares with the source.
@@ -156,7 +160,6 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
 //! distance from `source_shares`). Returns, per source part, {"method", "area_ratio"} for the
 //! report (method "skeleton" for every part when the fallback was refused, with
 //! "refused_fallback": true on the weak ones); `labels` (the skeleton result) is changed in place.
-using LabelFarness = std::function<double(const std::vector<int>&)>;
 nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_shares,
                                   const std::vector<int>& rigid_labels, std::vector<int>& labels,
                                   const AutoOptions& options, const LabelFarness& farness = {});

@@ -104,7 +104,7 @@ std::vector<PieceMove> repair_piece_counts(
     const Mesh& mesh, const MeshEdges& edges, std::vector<int>& triangle_labels,
     const std::vector<int>& triangle_regions, const std::map<int, int>& source_counts,
     const AreaShares& source_shares,
-    const std::function<double(const std::vector<int>&)>& distance, const PieceRepairOptions& options) {
+    const LabelFarness& distance, const PieceRepairOptions& options) {
     const std::vector<double> areas = triangle_areas(mesh);
     const double total = total_of(areas);
     const double min_area = options.min_share * total;

@@ -13,7 +13,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <functional>
 #include <map>
 #include <vector>
 
@@ -63,7 +62,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(PieceRepairOptions, min_share, m
 std::vector<PieceMove> repair_piece_counts(
     const Mesh& mesh, const MeshEdges& edges, std::vector<int>& triangle_labels,
     const std::vector<int>& triangle_regions, const std::map<int, int>& source_counts,
-    const AreaShares& source_shares, const std::function<double(const std::vector<int>&)>& distance,
+    const AreaShares& source_shares, const LabelFarness& distance,
     const PieceRepairOptions& options);
 
 }  // namespace segtransfer

@@ -270,6 +270,15 @@ struct PreparedSource::Impl {
         return {true, share_distance(body.shares(labels), shares),
                 thickness_distance(thickness, shares, body.thickness(labels))};
     }
+    // judge() as one distance (judged_distance with skeleton_transfer.thickness_weight): what
+    // the piece repair and auto's per-part fallback compare labellings by.
+    LabelFarness judged(const TargetBody& body) const {
+        return [this, &body](const std::vector<int>& candidate) {
+            const RealizationScore s = judge(body, candidate);
+            return judged_distance(s.share_distance, s.thickness_distance,
+                                   options.skeleton_transfer.thickness_weight);
+        };
+    }
     std::vector<int> nearest(const Mesh& target, const Progress& progress, Report& report) const;
     // The skeleton chain; with skeleton_transfer.second_opinion on both vertex numberings, the
     // result whose part areas are nearer the source's.
@@ -311,13 +320,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     auto judge_run = [&](SkeletonRun& run, const std::vector<int>& links, Report& run_report) {
         if (edges) {
             StageTimer timer(run_report, "piece_repair");
-            const auto judged = [&](const std::vector<int>& candidate) {
-                const RealizationScore s = judge(*body, candidate);
-                return judged_distance(s.share_distance, s.thickness_distance, so.thickness_weight);
-            };
             const std::vector<PieceMove> moves =
-                repair_piece_counts(target, *edges, run.labels, links, piece_counts, shares, judged,
-                                    so.pieces);
+                repair_piece_counts(target, *edges, run.labels, links, piece_counts, shares,
+                                    judged(*body), so.pieces);
             nlohmann::json record = nlohmann::json::array();
             for (const PieceMove& m : moves)
                 record.push_back({{"from", part_name(labels, m.from)},
@@ -333,8 +338,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         run.thickness_distance = score.thickness_distance;
     };
     if (!two) {
-        const AnalysedMesh analysis =
-            analyse_mesh(t.working(), analysis_options(0), options.skeleton, progress, report);
+        const AnalysedMesh analysis = analyse_and_extract(t.working(), analysis_options(0),
+                                                          options.skeleton, progress, report);
         SkeletonRun run{transfer_on(t, 0, analysis, progress, report)};
         if (body) judge_run(run, {}, report);  // no piece repair without the second opinion
         return run;
@@ -353,9 +358,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     analyse_draws(draws, [&](int k) {
         const bool reuse = k >= 2 && !analyses[k % 2].error;
         try {
-            analyses[k].mesh = analyse_mesh(t.working(), analysis_options(k), options.skeleton,
-                                            analysis_progress.part(k), analyses[k].report,
-                                            reuse ? &analyses[k % 2].mesh.functions : nullptr);
+            analyses[k].mesh = analyse_and_extract(
+                t.working(), analysis_options(k), options.skeleton, analysis_progress.part(k),
+                analyses[k].report, reuse ? &analyses[k % 2].mesh.functions : nullptr);
         } catch (...) {
             analyses[k].error = std::current_exception();
         }
@@ -568,11 +573,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     if (choice.method != "skeleton") return std::move(rigid.triangle_labels);
     nlohmann::json parts =
         fall_back_per_part(target, shares, rigid.triangle_labels, skel.triangle_labels, ao,
-                           [&](const std::vector<int>& candidate) {
-                               const RealizationScore s = judge(body, candidate);
-                               return judged_distance(s.share_distance, s.thickness_distance,
-                                                      options.skeleton_transfer.thickness_weight);
-                           });
+                           judged(body));
     int fallen = 0;
     for (auto& [part, decision] : parts.items()) {
         if (decision["method"] == "nearest") ++fallen;
@@ -636,9 +637,9 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         std::vector<Report> reports(draws);
         analyse_draws(draws, [&](int k) {
             AnalysedMesh& a = impl_->analysed[k];
-            a = analyse_mesh(working, impl_->analysis_options(k), options.skeleton, Progress(),
-                             k == 0 ? report : reports[k],
-                             k >= 2 ? &impl_->analysed[k % 2].functions : nullptr);
+            a = analyse_and_extract(working, impl_->analysis_options(k), options.skeleton,
+                                    Progress(), k == 0 ? report : reports[k],
+                                    k >= 2 ? &impl_->analysed[k % 2].functions : nullptr);
             impl_->node_labels[k] = majority_node_labels(a.skeleton, working, impl_->working_labels);
         });
         for (int k = 1; k < draws; ++k) report.merge_seconds(reports[k]);

@@ -13,12 +13,6 @@
 
 namespace segtransfer {
 
-AnalysedMesh analyse_mesh(const Mesh& mesh, const AnalysisOptions& analysis,
-                          const SkeletonOptions& skeleton, const Progress& progress, Report& report,
-                          const SurfaceFunctions* earlier) {
-    return analyse_and_extract(mesh, analysis, skeleton, progress, report, earlier);
-}
-
 namespace {
 
 // Unlabelled target nodes take the label of the nearest labelled node along the skeleton

@@ -67,13 +67,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_
                                                 boundaries, association, volumetric,
                                                 cutting_region, cylinder, snakes, labels_out)
 
-//! One side of the method, computed once per mesh (the source is reused for every target).
+//! One side of the method, computed once per mesh by analyse_and_extract (skeleton.h; the
+//! source is reused for every target).
 using AnalysedMesh = SurfaceSkeleton;
-
-//! Analysis + skeleton of one mesh; `earlier`: see analyse_surface (the same result, less work).
-AnalysedMesh analyse_mesh(const Mesh& mesh, const AnalysisOptions& analysis,
-                          const SkeletonOptions& skeleton, const Progress& progress, Report& report,
-                          const SurfaceFunctions* earlier = nullptr);
 
 //! Per-target-triangle labels through the skeleton correspondence. `source_triangle_labels`
 //! (per source triangle) are what the boundaries are extracted from; `source_node_labels` (per
