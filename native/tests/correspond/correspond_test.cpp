@@ -4,6 +4,7 @@
 #include "correspond/correspond_checks.h"
 #include "correspond/synthetic.h"
 
+#include "segtransfer/core/errors.h"
 #include "segtransfer/correspond/correspond.h"
 #include "segtransfer/correspond/internal.h"
 
@@ -175,6 +176,52 @@ TEST(Correspond, ClusterMismatchFallsBackToAllCorrespondences) {
     const Correspondence c = match(a, b, report);
     EXPECT_TRUE(report.has("correspond_cluster_fallback"));
     EXPECT_FALSE(c.link_pairs.empty());
+}
+
+// The source's left leg forks at the knee into the lower leg and a short spur (a bent knee's
+// contraction fork); the target's leg is one link. Matched link for link, the source's thigh
+// (hip to knee) would stand for the target's whole leg and every label along it would slide
+// towards the foot; with the lengths compared, the knee is passed and foot meets foot.
+TEST(Correspond, ASpurAtOneKneeIsPassedWhenTheLegLengthsDisagree) {
+    const Vec3 hip(-1.0, 0, 0), foot(-1.1, 0.4, -1.0), knee = 0.5 * (hip + foot);
+    std::vector<test::Limb> limbs = {
+        {0, Vec3(-1.0, 0, 0), 0.3},                      // 0 torso to the hip (node 1)
+        {0, Vec3(0.5, 0, 0.4), 0.2},                     // 1 neck + head
+        {0, Vec3(0.2, 0.9, -0.5), 0.1},                  // 2 left arm
+        {0, Vec3(0.2, -0.9, -0.5), 0.1},                 // 3 right arm
+        {1, knee, 0.12, 4},                              // 4 left thigh, ends at the knee (node 5)
+        {1, Vec3(-1.1, -0.4, -1.0), 0.12},               // 5 right leg
+        {1, Vec3(-1.8, 0, 0.3), 0.05},                   // 6 tail
+        {5, foot, 0.12, 4},                              // 7 left lower leg
+        {5, knee + Vec3(0.15, 0.0, 0.05), 0.08, 2}};     // 8 the spur
+    const test::Figure a = test::make_figure(Vec3::Zero(), 0.3, limbs);
+    const test::Figure b = test::creature();  // left leg = link 4, one link hip to foot
+    ASSERT_EQ(a.skeleton.links.size(), 9u);
+    auto foot_meets_foot = [&](const CorrespondOptions& o) {
+        Report report;
+        const Correspondence c = match(a, b, report, o);
+        const int source_foot = a.skeleton.links[7].nodes.back();
+        const int target_foot = b.skeleton.links[4].nodes.back();
+        for (const KeyNodePair& p : c.key_pairs)
+            if (std::find(p.source.begin(), p.source.end(), source_foot) != p.source.end())
+                return std::find(p.target.begin(), p.target.end(), target_foot) != p.target.end() &&
+                       c.source_link_match[4] == std::vector<int>{4} &&
+                       c.source_link_match[7] == std::vector<int>{4} && c.source_link_match[8].empty();
+        return false;
+    };
+    CorrespondOptions o;
+    EXPECT_TRUE(foot_meets_foot(o));
+    o.max_length_ratio = 0.0;  // link for link, as the thesis: the knee takes the foot's place
+    EXPECT_FALSE(foot_meets_foot(o));
+    o.max_length_ratio = 1.5;
+    o.spur_length = 0.5;  // the spur is too long to be passed for the lengths' sake
+    EXPECT_FALSE(foot_meets_foot(o));
+    Report report;
+    o.max_length_ratio = 0.5;  // below 1 every pair would disagree
+    EXPECT_THROW(match(a, b, report, o), InputError);
+    o.max_length_ratio = 1.5;
+    o.spur_length = -1.0;
+    EXPECT_THROW(match(a, b, report, o), InputError);
 }
 
 TEST(Correspond, JsonHasBothSkeletonsPairsAndCosts) {

@@ -31,6 +31,7 @@ struct SkeletonGraph {
     std::vector<int> key_nodes;      //!< nodes that end a link
     std::vector<int> junctions;      //!< key nodes with three or more half-links
     double diagonal = 0.0;           //!< bounding-box diagonal of the node balls
+    double scale = 1.0;              //!< square root of the mesh's area (> 0): lengths compared across meshes
 
     int node_count() const { return s->node_count(); }
     bool is_key(int n) const { return !leaving[n].empty(); }

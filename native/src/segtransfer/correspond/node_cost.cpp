@@ -111,6 +111,10 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
                  : n > 0                        ? (hi - lo).norm()
                                                 : 1.0;
     if (!(g.diagonal > 0.0)) g.diagonal = 1.0;
+    // Summed in value order like the node means (a renumbered mesh gives the same scale).
+    std::vector<double> areas(f.vertex_areas);
+    const double area = sorted_sum(areas);
+    g.scale = area > 0.0 && std::isfinite(area) ? std::sqrt(area) : g.diagonal;
     return g;
 }
 

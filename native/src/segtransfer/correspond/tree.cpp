@@ -168,43 +168,75 @@ void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int fr
         c = node_cost(gs_, cu, gt_, cv, o_.epsilon);
         return c < o_.t_n;
     };
+    // Lengths of matched paths over each mesh's scale should agree within max_length_ratio: a
+    // link that ends at a junction the other side lacks (a spur at one knee) would otherwise be
+    // paired with the whole limb, and every label along it shifted.
+    auto lengths_agree = [&](double ls, double lt) {
+        if (!(o_.max_length_ratio > 0.0)) return true;
+        const double x = ls / gs_.scale, y = lt / gt_.scale;
+        return std::max(x, y) <= o_.max_length_ratio * std::min(x, y);
+    };
+    // Only spurs may be passed for the lengths' sake: every junction on the way has, besides the
+    // path, only terminal links shorter than spur_length x its radius and than half the link the
+    // path goes on along (a knee's spur, not one of two ears).
+    auto spurs_only = [&](const SkeletonGraph& g, const std::vector<HalfLink>& path) {
+        for (size_t i = 0; i + 1 < path.size(); ++i) {
+            const int j = path[i].far;
+            const double spur = std::min(o_.spur_length * g.s->nodes[j].radius,
+                                         0.5 * g.link_length[path[i + 1].link]);
+            for (const HalfLink& e : g.leaving[j]) {
+                if (e.link == path[i].link || e.link == path[i + 1].link) continue;
+                if (g.leaving[e.far].size() != 1 || g.link_length[e.link] > spur) return false;
+            }
+        }
+        return true;
+    };
     std::vector<int> cu, cv;
     double c = 0.0;
     bool extended = false;
-    if (!try_pair(a, b, cu, cv, c)) {
-        // Link extension: node pairs of both sub-skeletons by normalised path distance.
+    const bool direct = try_pair(a, b, cu, cv, c);
+    if (!direct || !lengths_agree(gs_.link_length[hs.link], gt_.link_length[ht.link])) {
+        // Link extension: node pairs of both sub-skeletons by normalised path distance (when the
+        // direct pair was acceptable but its lengths disagree, only pairs whose lengths agree;
+        // without one the direct pair stands).
         const Reach rs = reach_through(gs_, st.pairs[from_pair].source, hs, bs);
         const Reach rt = reach_through(gt_, st.pairs[from_pair].target, ht, bt);
         std::vector<std::pair<double, std::pair<int, int>>> order;
         for (int u : rs.order)
             for (int v : rt.order)
-                if (!(u == a && v == b))
+                if (!(u == a && v == b) && (!direct || lengths_agree(rs.distance[u], rt.distance[v])))
                     order.push_back({rs.distance[u] / gs_.total_length + rt.distance[v] / gt_.total_length, {u, v}});
         std::sort(order.begin(), order.end());
         bool found = false;
+        std::vector<int> eu, ev;
+        double ec = 0.0;
         const size_t tries = std::min<size_t>(order.size(), 512);
         for (size_t i = 0; i < tries && !found; ++i) {
             const auto [u, v] = order[i].second;
-            if (try_pair(u, v, cu, cv, c)) {
+            if (direct && !(spurs_only(gs_, rs.path_to(u)) && spurs_only(gt_, rt.path_to(v)))) continue;
+            if (try_pair(u, v, eu, ev, ec)) {
                 found = true;
                 m.s_path = rs.path_to(u);
                 m.t_path = rt.path_to(v);
             }
         }
-        if (!found) {
+        if (!found && !direct) {
             st.paths.push_back(std::move(m));
             return;
         }
-        extended = true;
-        // The nodes passed on the way and their branches stay unmatched.
-        auto skip = [](const SkeletonGraph& g, const std::vector<HalfLink>& path,
-                       std::vector<char>& used) {
-            for (const HalfLink& e : path) used[e.link] = 1;
-            for (size_t i = 0; i + 1 < path.size(); ++i)
-                for (const HalfLink& e : g.leaving[path[i].far]) used[e.link] = 1;
-        };
-        skip(gs_, m.s_path, st.s_link_used);
-        skip(gt_, m.t_path, st.t_link_used);
+        if (found) {
+            cu = std::move(eu), cv = std::move(ev), c = ec;
+            extended = true;
+            // The nodes passed on the way and their branches stay unmatched.
+            auto skip = [](const SkeletonGraph& g, const std::vector<HalfLink>& path,
+                           std::vector<char>& used) {
+                for (const HalfLink& e : path) used[e.link] = 1;
+                for (size_t i = 0; i + 1 < path.size(); ++i)
+                    for (const HalfLink& e : g.leaving[path[i].far]) used[e.link] = 1;
+            };
+            skip(gs_, m.s_path, st.s_link_used);
+            skip(gt_, m.t_path, st.t_link_used);
+        }
     }
     const int id = accept_pair(st, cu, cv, c, false, extended);
     m.to_pair = id;
@@ -558,6 +590,9 @@ Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& f
                                const Skeleton& target, const SurfaceFunctions& ft,
                                const CorrespondOptions& options, const Progress& progress,
                                Report& report) {
+    if (!(options.max_length_ratio == 0.0 || options.max_length_ratio >= 1.0))
+        throw InputError("correspond.max_length_ratio must be 0 (off) or >= 1");
+    if (!(options.spur_length >= 0.0)) throw InputError("correspond.spur_length must be >= 0");
     StageTimer timer(report, "correspond");
     const auto t0 = Clock::now();
     Correspondence c;
