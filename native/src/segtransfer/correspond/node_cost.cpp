@@ -111,9 +111,13 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
                  : n > 0                        ? (hi - lo).norm()
                                                 : 1.0;
     if (!(g.diagonal > 0.0)) g.diagonal = 1.0;
-    // Summed in value order like the node means (a renumbered mesh gives the same scale).
-    std::vector<double> areas(f.vertex_areas);
-    const double area = sorted_sum(areas);
+    // The area summed in fixed point (units of diagonal^2 / 2^40), so that the sum does not
+    // depend on the vertex order (a renumbered mesh gives the same scale) and costs no sort.
+    const double unit = g.diagonal * g.diagonal / 1099511627776.0;
+    long long units = 0;
+    for (double a : f.vertex_areas)
+        if (a > 0.0 && a < 1024.0 * g.diagonal * g.diagonal) units += std::llround(a / unit);
+    const double area = static_cast<double>(units) * unit;
     g.scale = area > 0.0 && std::isfinite(area) ? std::sqrt(area) : g.diagonal;
     return g;
 }
