@@ -36,7 +36,7 @@ struct CorrespondOptions {
     int max_link_assignments = 40320; //!< most link correspondences enumerated at one node pair (8!)
     int max_exhaustive_assignments = 720;  //!< above this many possible link correspondences at a node pair (6!), rotations are seeded from the two largest links and the rest assigned greedily by angle (ours)
     bool agd_along_links = false;     //!< along matched limbs (AGD rising on both sides), pair nodes of equal AGD rather than of equal length fraction (ours)
-    double max_length_ratio = 1.5;    //!< a link pair whose lengths (over the square root of each mesh's area) differ by more than this factor is extended past a junction on one side when that gives a pair of consistent lengths (a knee spur on one side only); 0 = off, else >= 1 (ours)
+    double max_length_ratio = 1.5;    //!< a link pair whose lengths (over the square root of each mesh's area) differ by more than this factor is extended past spurs (spur_length) when that gives a pair of consistent lengths (a knee spur on one side only); 0 = off, else >= 1 (ours)
     double spur_length = 2.0;         //!< for max_length_ratio, only junctions whose other links are terminal links shorter than this x the junction's radius, and than half the link the path goes on along, are passed (ours)
     double cost_floor = 1e-6;         //!< normalised costs below this count as this in the leaf product (eq. 4.7)
 };
