@@ -31,14 +31,12 @@ StageOptions stage_options(const py::handle& options) {
     return o;
 }
 
-using Skeletonised = SurfaceSkeleton;
-
-Skeletonised skeletonise(const Mesh& mesh, const StageOptions& o, Report& report) {
+SurfaceSkeleton skeletonise(const Mesh& mesh, const StageOptions& o, Report& report) {
     return analyse_and_extract(mesh, o.analysis, o.skeleton, Progress(), report);
 }
 
 nlohmann::json match_json(const Mesh& source, const Mesh& target, const StageOptions& o,
-                          Skeletonised& s, Skeletonised& t, Correspondence& c) {
+                          SurfaceSkeleton& s, SurfaceSkeleton& t, Correspondence& c) {
     Report report;
     s = skeletonise(source, o, report);
     t = skeletonise(target, o, report);
@@ -60,7 +58,7 @@ void bind_correspond(py::module_& m) {
             {
                 py::gil_scoped_release release;
                 Report report;
-                const Skeletonised s = skeletonise(mesh, o, report);
+                const SurfaceSkeleton s = skeletonise(mesh, o, report);
                 j = skeleton_to_json(s.skeleton);
                 j["report"] = report.to_json();
             }
@@ -76,7 +74,7 @@ void bind_correspond(py::module_& m) {
             nlohmann::json j;
             {
                 py::gil_scoped_release release;
-                Skeletonised s, t;
+                SurfaceSkeleton s, t;
                 Correspondence c;
                 j = match_json(source, target, o, s, t, c);
             }
@@ -89,7 +87,7 @@ void bind_correspond(py::module_& m) {
         "skeleton_correspondence",
         [](const Mesh& source, const Mesh& target, const py::handle& options) {
             const StageOptions o = stage_options(options);
-            Skeletonised s, t;
+            SurfaceSkeleton s, t;
             Correspondence c;
             {
                 py::gil_scoped_release release;

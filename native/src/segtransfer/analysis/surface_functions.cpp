@@ -137,23 +137,23 @@ SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
         static_cast<int>(earlier.topology.vertex_normals.size()) != n)
         throw std::logic_error("analyse_surface: the earlier analysis is of another mesh or numbering");
     SurfaceFunctions out = earlier;
-    if (!out.working) {  // the mesh's own numbering
-        AfterMspTask after(after_msp);
-        analyse_msp(mesh, options, progress, report, out, after);
-        after.wait();
-    } else {  // the canonical numbering and topology `earlier` worked in
-        const CanonicalWorking& w = *out.working;
-        SurfaceFunctions c;
-        c.topology = w.topology;
+    // In the numbering `earlier` worked in: the mesh's own, or the canonical one kept with it
+    // (its mesh and topology).
+    const CanonicalWorking* w = out.working.get();
+    SurfaceFunctions c;
+    if (w) {
+        c.topology = w->topology;
         c.normals = c.topology.vertex_normals;
         c.vertex_areas = c.topology.vertex_areas;
-        AfterMspTask after(after_msp);
-        analyse_msp(w.mesh, options, progress, report, c, after);
-        after.wait();
-        out.msp = to_mesh_order(c.msp, w.order);
-        out.msp_depth = to_mesh_order(c.msp_depth, w.order);
-        out.msp_inscribed = to_mesh_order(c.msp_inscribed, w.order);
-        out.msp_gradient = to_mesh_order(c.msp_gradient, w.order);
+    }
+    AfterMspTask after(after_msp);
+    analyse_msp(w ? w->mesh : mesh, options, progress, report, w ? c : out, after);
+    after.wait();
+    if (w) {
+        out.msp = to_mesh_order(c.msp, w->order);
+        out.msp_depth = to_mesh_order(c.msp_depth, w->order);
+        out.msp_inscribed = to_mesh_order(c.msp_inscribed, w->order);
+        out.msp_gradient = to_mesh_order(c.msp_gradient, w->order);
     }
     progress.report(1.0, "analysis done");
     return out;
@@ -172,11 +172,10 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
     if (!(options.gradient_radius > 0.0))
         throw InputError("option 'analysis.gradient_radius' must be positive");
     if (earlier) return reanalyse_msp(mesh, options, progress, report, *earlier, after_msp);
-    // With canonical_order computed on the mesh in its canonical numbering and put back in the
-    // mesh's order: the sampling choices (traced MSP vertices, AGD sources, slice frames) and
-    // every floating-point sum then follow the geometry, not the file's vertex and triangle order.
-    // The numbering the functions are computed in: with canonical_order the mesh's canonical
-    // numbering (identity when the mesh is numbered so already), else the mesh's own.
+    // With canonical_order the functions are computed on the mesh in its canonical numbering
+    // (identity when it is numbered so already) and put back in the mesh's order: the sampling
+    // choices (traced MSP vertices, AGD sources, slice frames) and every floating-point sum then
+    // follow the geometry, not the file's vertex and triangle order. Else in the mesh's own.
     CanonicalOrder order = options.canonical_order ? canonical_order(mesh) : CanonicalOrder{};
     SurfaceFunctions out;
     if (order.identity) {

@@ -33,7 +33,6 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_direction
                                                 msp_guided,
                                                 canonical_order)
 
-//! Per-vertex functions of one mesh; every vector has one entry per mesh vertex.
 //! The mesh in the canonical numbering a canonical analysis worked in (when that is not the
 //! mesh's own), with its topology: kept with the functions so that the skeleton extraction and
 //! a later analysis reusing them (analyse_surface's `earlier`) do not number and build it again.
@@ -43,6 +42,7 @@ struct CanonicalWorking {
     MeshTopology topology;
 };
 
+//! Per-vertex functions of one mesh; every vector has one entry per mesh vertex.
 struct SurfaceFunctions {
     std::vector<double> msp;           //!< minimum slice perimeter, mesh units (3.1)
     std::vector<double> msp_depth;     //!< inward thickness in the minimum slice (+inf: none)
@@ -65,10 +65,6 @@ struct SurfaceFunctions {
     double local_radius(int v) const { return std::min(msp_radius(v), msp_inscribed[v]); }
 };
 
-//! Computes every function. Report: seconds under "analysis.topology", "analysis.msp",
-//! "analysis.msp_gradient", "analysis.agd", "analysis.feature"; warnings msp_open_contour,
-//! msp_unresolved, analysis_degenerate_normals. Throws InputError for a mesh without
-//! triangles, CancelledError when cancelled.
 //! `f` with every per-vertex function permuted by `order`: into the canonical numbering
 //! (`to_canonical`) or back into the mesh's; the topology is built from `renumbered`, the mesh
 //! in the numbering of the result, unless `topology` (of `renumbered`) is given. `working` is
@@ -77,6 +73,11 @@ SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOr
                                     bool to_canonical, const Mesh& renumbered,
                                     const MeshTopology* topology = nullptr);
 
+//! Computes every function. Report: seconds under "analysis.topology", "analysis.msp",
+//! "analysis.msp_gradient", "analysis.agd", "analysis.feature"; warnings msp_open_contour,
+//! msp_unresolved, analysis_degenerate_normals. Throws InputError for a mesh without
+//! triangles, CancelledError when cancelled.
+//!
 //! With `earlier` (analyse_surface of the same mesh with the same canonical_order and
 //! agd_samples, other MSP options), only the MSP and its gradient are computed: the topology,
 //! normals, areas, AGD and dihedral feature do not depend on the MSP options and are copied,

@@ -113,7 +113,7 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
     if (!(g.diagonal > 0.0)) g.diagonal = 1.0;
     // The area summed in fixed point (units of diagonal^2 / 2^40), so that the sum does not
     // depend on the vertex order (a renumbered mesh gives the same scale) and costs no sort.
-    const double unit = g.diagonal * g.diagonal / 1099511627776.0;
+    const double unit = std::ldexp(g.diagonal * g.diagonal, -40);
     long long units = 0;
     for (double a : f.vertex_areas)
         if (a > 0.0 && a < 1024.0 * g.diagonal * g.diagonal) units += std::llround(a / unit);

@@ -213,11 +213,12 @@ void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int fr
         const size_t tries = std::min<size_t>(order.size(), 512);
         for (size_t i = 0; i < tries && !found; ++i) {
             const auto [u, v] = order[i].second;
-            if (direct && !(spurs_only(gs_, rs.path_to(u)) && spurs_only(gt_, rt.path_to(v)))) continue;
+            std::vector<HalfLink> ps = rs.path_to(u), pt = rt.path_to(v);
+            if (direct && !(spurs_only(gs_, ps) && spurs_only(gt_, pt))) continue;
             if (try_pair(u, v, eu, ev, ec)) {
                 found = true;
-                m.s_path = rs.path_to(u);
-                m.t_path = rt.path_to(v);
+                m.s_path = std::move(ps);
+                m.t_path = std::move(pt);
             }
         }
         if (!found && !direct) {

@@ -634,12 +634,10 @@ Skeleton extract(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOpti
     // skeleton is extracted on it too, so the collapse order, its ties and the node numbering
     // follow the geometry; the nodes' vertices are then put back in the mesh's numbering.
     // The analysis keeps that numbering (f.working; null when it is the mesh's own).
-    if (!f.canonical || !f.working)
-        return extract_in_order(mesh, f, options, progress, report, contracted);
+    if (!f.working) return extract_in_order(mesh, f, options, progress, report, contracted);
     const CanonicalWorking& w = *f.working;
     const CanonicalOrder& order = w.order;
-    SurfaceFunctions g = renumber_functions(f, order, true, w.mesh, &w.topology);
-    g.canonical = true;
+    const SurfaceFunctions g = renumber_functions(f, order, true, w.mesh, &w.topology);
     Skeleton s = extract_in_order(w.mesh, g, options, progress, report, contracted);
     for (SkeletonNode& node : s.nodes) {
         for (int& v : node.vertices) v = order.vertex[v];

@@ -260,10 +260,11 @@ nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_s
     std::vector<int> fallen = labels;
     for (size_t t = 0; t < fallen.size() && t < rigid_labels.size(); ++t)
         if (weak.count(fallen[t]) || weak.count(rigid_labels[t])) fallen[t] = rigid_labels[t];
-    if (options.fallback_needs_nearer_parts &&
-        (farness ? farness(fallen) >= farness(labels)
-                 : share_distance(source_shares, part_area_shares(target, fallen)) >=
-                       share_distance(source_shares, target_shares))) {
+    const LabelFarness by_areas = [&](const std::vector<int>& l) {
+        return share_distance(source_shares, part_area_shares(target, l));
+    };
+    const LabelFarness& far = farness ? farness : by_areas;
+    if (options.fallback_needs_nearer_parts && far(fallen) >= far(labels)) {
         for (const int part : weak) {
             nlohmann::json& decision = parts[std::to_string(part)];
             decision["method"] = "skeleton";
