@@ -130,9 +130,27 @@ struct ShapeCheck {
     int extremities_without_terminal = 0;
     int terminals_not_at_extremity = 0;
     double worst_junction_ratio = 0.0;  // distance to the nearest skeleton junction / its radius
+    // The same, measured from the point of the parent's axis nearest to the joint: where a
+    // centred curve skeleton branches (a shoulder joint lies on the torso's surface, the
+    // branch point of the arm on the torso's axis).
+    double worst_axis_junction_ratio = 0.0;
     double inside_fraction = 0.0;
     std::string text;
 };
+
+// Point nearest to `p` on the bones (stick-figure segments) of `part`.
+inline Vec3 nearest_on_axis(const fixtures::Shape& shape, int part, const Vec3& p) {
+    Vec3 best = p;
+    double best_d = 1e300;
+    for (const auto& b : shape.bones) {
+        if (b.part != part) continue;
+        const Vec3 a = shape.joints[b.from].position, ab = shape.joints[b.to].position - a;
+        const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+        const Vec3 q = a + t * ab;
+        if ((q - p).squaredNorm() < best_d) best_d = (q - p).squaredNorm(), best = q;
+    }
+    return best;
+}
 
 inline ShapeCheck check_against_shape(const Skeleton& s, const SurfaceFunctions&, const Mesh& m,
                                       const fixtures::Shape& shape, bool with_inside = true) {
@@ -162,11 +180,15 @@ inline ShapeCheck check_against_shape(const Skeleton& s, const SurfaceFunctions&
         int siblings = 0;
         for (const auto& q : shape.parts) siblings += q.parent == j.parent;
         if (siblings < 2) continue;
-        double best = 1e300;
+        const Vec3 on_axis = nearest_on_axis(shape, j.parent, j.position);
+        double best = 1e300, best_axis = 1e300;
         for (int n = 0; n < s.node_count(); ++n)
-            if (s.is_junction(n))
+            if (s.is_junction(n)) {
                 best = std::min(best, (s.nodes[n].position - j.position).norm() / s.nodes[n].radius);
+                best_axis = std::min(best_axis, (s.nodes[n].position - on_axis).norm() / s.nodes[n].radius);
+            }
         c.worst_junction_ratio = std::max(c.worst_junction_ratio, best);
+        c.worst_axis_junction_ratio = std::max(c.worst_axis_junction_ratio, best_axis);
     }
     std::string worst;
     if (with_inside) c.inside_fraction = inside_fraction(s, m, &worst);
@@ -174,7 +196,8 @@ inline ShapeCheck check_against_shape(const Skeleton& s, const SurfaceFunctions&
     std::ostringstream head;
     head << "nodes " << sum.nodes << " junctions " << sum.junctions << " terminals " << sum.terminals
          << " loops " << sum.loops << " extremities " << extremity_parts.size()
-         << " inside " << c.inside_fraction << " worst junction/r " << c.worst_junction_ratio << o.str()
+         << " inside " << c.inside_fraction << " worst junction/r " << c.worst_junction_ratio
+         << " (from the parent's axis " << c.worst_axis_junction_ratio << ")" << o.str()
          << worst;
     c.text = head.str();
     return c;

@@ -72,6 +72,8 @@ TEST(Skeleton, BipedTerminalsAreItsExtremities) {
     EXPECT_LE(c.extremities_without_terminal, 1) << c.text;
     EXPECT_EQ(c.terminals_not_at_extremity, 0) << c.text;
     EXPECT_GE(c.inside_fraction, 0.95) << c.text;
+    // Each limb branches off within one local radius of where its axis meets its parent's.
+    EXPECT_LE(c.worst_axis_junction_ratio, 1.0) << c.text;
 }
 
 TEST(Skeleton, QuadrupedWithoutEarsHasATerminalInEveryExtremity) {
@@ -84,11 +86,14 @@ TEST(Skeleton, QuadrupedWithoutEarsHasATerminalInEveryExtremity) {
     const Mesh m = fixtures::to_mesh(shape);
     const Result r = run(m);
     const test::ShapeCheck c = test::check_against_shape(r.s, r.f, m, shape);
+    std::printf("%s\n", c.text.c_str());
     EXPECT_EQ(r.s.component_count(), 1);
     EXPECT_TRUE(test::every_vertex_owned_once(r.s, m.vertex_count()));
     EXPECT_EQ(c.extremities_without_terminal, 0) << c.text;
     EXPECT_EQ(c.terminals_not_at_extremity, 0) << c.text;
     EXPECT_GE(c.inside_fraction, 0.95) << c.text;
+    // Each limb branches off within one local radius of where its axis meets its parent's.
+    EXPECT_LE(c.worst_axis_junction_ratio, 1.0) << c.text;
 }
 
 TEST(Skeleton, JsonRoundTripAndBadInput) {

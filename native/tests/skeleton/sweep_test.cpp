@@ -205,7 +205,7 @@ TEST(Sweep, DISABLED_Psb) {
 
 TEST(Sweep, DISABLED_Shapes) {
     const std::string out_dir = env_or("SEGTRANSFER_GALLERY_DIR", "");
-    std::printf("| shape | faces | nodes | junctions | terminals | loops | seconds | extremities without terminal | other terminals | junction/r | inside |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+    std::printf("| shape | faces | nodes | junctions | terminals | loops | seconds | extremities without terminal | other terminals | junction/r | junction/r on the axis | inside |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     const std::vector<int> resolutions{2000, 20000, 200000};
     int bad = 0;
     for (auto body : {fixtures::Body::Biped, fixtures::Body::Quadruped})
@@ -231,10 +231,10 @@ TEST(Sweep, DISABLED_Shapes) {
                     char name[128];
                     std::snprintf(name, sizeof name, "%s_pose%.1f_prop%.1f_%dk", fixtures::body_name(body), pose,
                                   proportion, faces / 1000);
-                    std::printf("| %s | %d | %d | %d | %d | %d | %.3f | %d | %d | %.2f | %.3f |\n", name,
+                    std::printf("| %s | %d | %d | %d | %d | %d | %.3f | %d | %d | %.2f | %.3f | %.3f |\n", name,
                                 m.triangle_count(), sum.nodes, sum.junctions, sum.terminals, sum.loops, secs,
                                 c.extremities_without_terminal, c.terminals_not_at_extremity,
-                                c.worst_junction_ratio, c.inside_fraction);
+                                c.worst_junction_ratio, c.worst_axis_junction_ratio, c.inside_fraction);
                     std::fflush(stdout);
                     bad += c.extremities_without_terminal + c.terminals_not_at_extremity;
                     if (!out_dir.empty()) {
