@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -130,9 +131,10 @@ struct ShapeCheck {
     int extremities_without_terminal = 0;
     int terminals_not_at_extremity = 0;
     double worst_junction_ratio = 0.0;  // distance to the nearest skeleton junction / its radius
-    // The same, measured from the point of the parent's axis nearest to the joint: where a
-    // centred curve skeleton branches (a shoulder joint lies on the torso's surface, the
-    // branch point of the arm on the torso's axis).
+    // The junction where the limb's own skeleton branch meets the rest (reached from the
+    // limb's node nearest to its joint, towards the parent), measured from the point of the
+    // parent's axis nearest to the joint: where a centred curve skeleton branches (a shoulder
+    // joint lies on the torso's surface, the arm's branch point on the torso's axis).
     double worst_axis_junction_ratio = 0.0;
     double inside_fraction = 0.0;
     std::string text;
@@ -150,6 +152,40 @@ inline Vec3 nearest_on_axis(const fixtures::Shape& shape, int part, const Vec3& 
         if ((q - p).squaredNorm() < best_d) best_d = (q - p).squaredNorm(), best = q;
     }
     return best;
+}
+
+// The junction where the skeleton branch of `j.part` meets the rest: the nearest junction (along
+// the skeleton) to the part's node nearest to its joint, through nodes that are not the part's
+// descendants (lower limb, hand). `node_part`: each node's majority part. -1 if none.
+inline int branch_junction(const Skeleton& s, const fixtures::Shape& shape, const std::vector<int>& node_part,
+                           const fixtures::Junction& j) {
+    auto below = [&](int q) {  // q is a descendant of j.part
+        for (int k = q >= 0 ? shape.parts[q].parent : -1; k >= 0; k = shape.parts[k].parent)
+            if (k == j.part) return true;
+        return false;
+    };
+    int start = -1;
+    double start_d = 1e300;
+    for (int n = 0; n < s.node_count(); ++n)
+        if (node_part[n] == j.part && (s.nodes[n].position - j.position).norm() < start_d)
+            start_d = (s.nodes[n].position - j.position).norm(), start = n;
+    if (start < 0) return -1;
+    std::vector<double> dist(s.node_count(), 1e300);
+    std::set<std::pair<double, int>> queue{{0.0, start}};
+    dist[start] = 0.0;
+    while (!queue.empty()) {
+        const auto [d, n] = *queue.begin();
+        queue.erase(queue.begin());
+        if (s.is_junction(n)) return n;
+        for (int m : s.node_neighbors[n]) {
+            const double e = d + (s.nodes[m].position - s.nodes[n].position).norm();
+            if (below(node_part[m]) || e >= dist[m]) continue;
+            queue.erase({dist[m], m});
+            dist[m] = e;
+            queue.insert({e, m});
+        }
+    }
+    return -1;
 }
 
 inline ShapeCheck check_against_shape(const Skeleton& s, const SurfaceFunctions&, const Mesh& m,
@@ -180,15 +216,18 @@ inline ShapeCheck check_against_shape(const Skeleton& s, const SurfaceFunctions&
         int siblings = 0;
         for (const auto& q : shape.parts) siblings += q.parent == j.parent;
         if (siblings < 2) continue;
-        const Vec3 on_axis = nearest_on_axis(shape, j.parent, j.position);
-        double best = 1e300, best_axis = 1e300;
+        double best = 1e300;
         for (int n = 0; n < s.node_count(); ++n)
-            if (s.is_junction(n)) {
+            if (s.is_junction(n))
                 best = std::min(best, (s.nodes[n].position - j.position).norm() / s.nodes[n].radius);
-                best_axis = std::min(best_axis, (s.nodes[n].position - on_axis).norm() / s.nodes[n].radius);
-            }
         c.worst_junction_ratio = std::max(c.worst_junction_ratio, best);
-        c.worst_axis_junction_ratio = std::max(c.worst_axis_junction_ratio, best_axis);
+        const int branch = branch_junction(s, shape, part, j);
+        const double axis_ratio =
+            branch < 0 ? std::numeric_limits<double>::infinity()
+                       : (s.nodes[branch].position - nearest_on_axis(shape, j.parent, j.position)).norm() /
+                             s.nodes[branch].radius;
+        if (axis_ratio > 1.0) o << " " << shape.parts[j.part].name << " branches " << axis_ratio << " radii off";
+        c.worst_axis_junction_ratio = std::max(c.worst_axis_junction_ratio, axis_ratio);
     }
     std::string worst;
     if (with_inside) c.inside_fraction = inside_fraction(s, m, &worst);
