@@ -326,3 +326,67 @@ TEST(CorrespondShapes, RenumberingTheTargetChangesNoPair) {
     EXPECT_EQ(a.source_link_match, b.source_link_match);
     EXPECT_EQ(a.log10_leaf_cost, b.log10_leaf_cost);
 }
+
+// The quadruped's hip and shoulder junctions each form a cluster with the junction next to them
+// on both sides (the torso contracts to a short stub between two junctions); with
+// pair_cluster_links the stub is matched to the target's stub, in the direction the legs give
+// (the source stub's end at the hind legs meets the target stub's end at the hind legs); without
+// it the stub stays unmatched, as in the thesis.
+TEST(CorrespondShapes, ATorsoStubInsideAClusterPairIsMatchedToTheTargetsStub) {
+    fixtures::ShapeParams base;
+    base.fine_names = true;
+    base.target_faces = 8000;
+    base.body = fixtures::Body::Quadruped;
+    const test::Prepared src = test::prepare(base);
+    fixtures::ShapeParams p = base;
+    p.seed = 22;
+    p.pose = 1.0;
+    const test::Prepared tgt = test::prepare(p);
+    const int torso = src.shape.find_part("torso");
+    auto stub = [&](const test::Prepared& x) {  // the shortest torso link between two junctions
+        int found = -1;
+        for (size_t l = 0; l < x.skeleton.links.size(); ++l) {
+            const auto& n = x.skeleton.links[l].nodes;
+            if (x.skeleton.is_junction(n.front()) && x.skeleton.is_junction(n.back()) &&
+                test::path_part(x, n) == torso &&
+                (found < 0 || x.skeleton.link_length(static_cast<int>(l)) < x.skeleton.link_length(found)))
+                found = static_cast<int>(l);
+        }
+        return found;
+    };
+    const int s_stub = stub(src), t_stub = stub(tgt);
+    ASSERT_GE(s_stub, 0);
+    ASSERT_GE(t_stub, 0);
+    CorrespondOptions o;
+    Report report;
+    const Correspondence on = match_skeletons(src.skeleton, src.functions, tgt.skeleton, tgt.functions, o,
+                                              Progress(), report);
+    ASSERT_EQ(on.source_link_match[s_stub], std::vector<int>{t_stub});
+    // Direction: the node pairs along the stub put the source's hind end on the target's hind end.
+    const int hind = src.shape.find_part("leg_upper_back_left");
+    ASSERT_GE(hind, 0);
+    auto end_near = [&](const test::Prepared& x, int link) {  // the stub's end nearer the hind legs
+        const auto& n = x.skeleton.links[link].nodes;
+        Vec3 c = Vec3::Zero();
+        int k = 0;
+        for (int m = 0; m < x.skeleton.node_count(); ++m)
+            if (x.node_part[m] == hind) c += x.skeleton.nodes[m].position, ++k;
+        c /= std::max(1, k);
+        return (x.skeleton.nodes[n.front()].position - c).norm() < (x.skeleton.nodes[n.back()].position - c).norm()
+                   ? n.front()
+                   : n.back();
+    };
+    const int s_hind = end_near(src, s_stub), t_hind = end_near(tgt, t_stub);
+    bool hind_meets_hind = false;
+    for (const LinkPair& lp : on.link_pairs)
+        if (lp.source_links == std::vector<int>{s_stub}) {
+            const bool s_first = lp.source_nodes.front() == s_hind, t_first = lp.target_nodes.front() == t_hind;
+            hind_meets_hind = s_first == t_first;
+            EXPECT_EQ(lp.from_pair, lp.to_pair);
+        }
+    EXPECT_TRUE(hind_meets_hind);
+    o.pair_cluster_links = false;
+    const Correspondence off = match_skeletons(src.skeleton, src.functions, tgt.skeleton, tgt.functions, o,
+                                               Progress(), report);
+    EXPECT_TRUE(off.source_link_match[s_stub].empty());
+}

@@ -84,6 +84,7 @@ private:
     State empty_state() const;
     int accept_pair(State& st, std::vector<int> cs, std::vector<int> ct, double cost, bool start,
                     bool extended) const;
+    bool cluster_link_pair(const State& st, int id, PathMatch& out) const;
     void next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int from_pair, double cost,
                    double angle, const Eigen::Matrix3d& rotation);
     void expand(State st, std::vector<State>& dfs);
@@ -401,6 +402,44 @@ void map_along(const std::vector<int>& a, const std::vector<double>& fa, const s
     }
 }
 
+// The one link inside each of a cluster pair's two clusters (4.3.3 leaves them unmatched: a
+// torso stub between the hip and shoulder junctions of one cluster), as a link pair from the
+// pair to itself. Its direction: the links matched at the pair vote for which end of the source
+// link corresponds to which end of the target link (the ends their paths leave from or arrive
+// at); none or a tie, or not exactly one such link per side: false.
+bool Search::cluster_link_pair(const State& st, int id, PathMatch& out) const {
+    const KeyNodePair& p = st.pairs[id];
+    if (p.source.size() < 2 || p.target.size() < 2) return false;
+    auto inside = [](const SkeletonGraph& g, const std::vector<int>& cluster) {
+        std::vector<HalfLink> links;
+        for (int n : cluster)
+            for (const HalfLink& h : g.leaving[n])
+                if (h.forward && h.far != n && std::find(cluster.begin(), cluster.end(), h.far) != cluster.end())
+                    links.push_back(h);
+        return links;
+    };
+    const std::vector<HalfLink> ls = inside(gs_, p.source), lt = inside(gt_, p.target);
+    if (ls.size() != 1 || lt.size() != 1) return false;
+    const HalfLink hs = ls.front(), ht = lt.front();
+    auto vote = [&](int a, int b) {  // +1: a (source) at hs.from with b (target) at ht.from
+        const bool sa = a == hs.from, sb = a == hs.far, ta = b == ht.from, tb = b == ht.far;
+        return (sa && ta) || (sb && tb) ? 1 : (sa && tb) || (sb && ta) ? -1 : 0;
+    };
+    int votes = 0;
+    for (const PathMatch& m : st.paths) {
+        if (m.from_pair == id) votes += vote(m.s_path.front().from, m.t_path.front().from);
+        if (m.to_pair == id) votes += vote(m.s_path.back().far, m.t_path.back().far);
+    }
+    if (votes == 0) return false;
+    out.from_pair = id;
+    out.to_pair = id;
+    out.cost = p.cost;
+    out.angle = 0.0;
+    out.s_path = {hs};
+    out.t_path = {votes > 0 ? ht : reversed(ht)};
+    return true;
+}
+
 Correspondence Search::result(const State& st) const {
     Correspondence c;
     const Skeleton& s = *gs_.s;
@@ -416,7 +455,7 @@ Correspondence Search::result(const State& st) const {
         for (int a : p.source) c.source_node_match[a] = p.target.front();
         for (int b : p.target) c.target_node_match[b] = p.source.front();
     }
-    for (const PathMatch& m : st.paths) {
+    auto add_pair = [&](const PathMatch& m) {
         LinkPair lp;
         for (const HalfLink& e : m.s_path) lp.source_links.push_back(e.link), lp.source_forward.push_back(e.forward);
         for (const HalfLink& e : m.t_path) lp.target_links.push_back(e.link), lp.target_forward.push_back(e.forward);
@@ -436,7 +475,13 @@ Correspondence Search::result(const State& st) const {
                 c.target_link_match[b].push_back(a);
             }
         c.link_pairs.push_back(std::move(lp));
-    }
+    };
+    for (const PathMatch& m : st.paths) add_pair(m);
+    if (o_.pair_cluster_links)
+        for (int id = 0; id < static_cast<int>(st.pairs.size()); ++id) {
+            PathMatch m;
+            if (cluster_link_pair(st, id, m)) add_pair(m);
+        }
     std::sort(c.node_pairs.begin(), c.node_pairs.end());
     c.node_pairs.erase(std::unique(c.node_pairs.begin(), c.node_pairs.end()), c.node_pairs.end());
     for (auto& v : c.source_link_match) std::sort(v.begin(), v.end()), v.erase(std::unique(v.begin(), v.end()), v.end());
