@@ -224,6 +224,42 @@ TEST(Correspond, ASpurAtOneKneeIsPassedWhenTheLegLengthsDisagree) {
     EXPECT_THROW(match(a, b, report, o), InputError);
 }
 
+// A bird whose right wing was cut short and capped (a hole closed by the proxy): its MSP
+// profile now groups it with the head and tail, while the target's four limbs (head and tail as
+// thin as its wings) form one group and a short belly spur another. Only cluster-respecting correspondences leave the lone left
+// wing one partner, the spur; with cluster_violation the others are compared too (the two
+// sides' cluster sizes differ: 1 + 3 against 4 + 1), at (1 + cluster_violation) x their cost,
+// and each wing meets a wing.
+TEST(Correspond, AWingThatLeftItsGroupStillMeetsAWingWithClusterViolation) {
+    // Target: four alike limbs (one group; the wings raised, so that no rotation swaps them) and
+    // a belly spur (another).
+    const std::vector<test::Limb> target = {{0, Vec3(0, 1.0, 0.3), 0.1, 10},   // 1 left wing
+                                            {0, Vec3(0, -1.0, 0.3), 0.1, 10},  // 2 right wing
+                                            {0, Vec3(0.9, 0, 0.05), 0.1, 9},   // 3 head
+                                            {0, Vec3(-0.9, 0, 0), 0.1, 9},     // 4 tail
+                                            {0, Vec3(0.05, 0, -0.3), 0.03, 2}};  // 5 belly spur
+    // Source: the right wing cut short and thick like the short head and tail.
+    const std::vector<test::Limb> source = {{0, Vec3(0, 1.0, 0.3), 0.1, 10},
+                                            {0, Vec3(0, -0.6, 0.18), 0.15, 6},
+                                            {0, Vec3(0.6, 0, 0.05), 0.16, 6},
+                                            {0, Vec3(-0.6, 0, 0), 0.15, 6}};
+    const test::Figure a = test::make_figure(Vec3::Zero(), 0.3, source), b = test::make_figure(Vec3::Zero(), 0.3, target);
+    auto wings_meet_wings = [&](const CorrespondOptions& o) {
+        Report report;
+        const Correspondence c = match(a, b, report, o);
+        return c.source_link_match[0] == std::vector<int>{0} && c.source_link_match[1] == std::vector<int>{1};
+    };
+    CorrespondOptions o;
+    o.cluster_violation = 0.0;
+    EXPECT_FALSE(wings_meet_wings(o));
+    o.cluster_violation = 1.0;
+    EXPECT_TRUE(wings_meet_wings(o));
+    EXPECT_TRUE(wings_meet_wings(CorrespondOptions{}));  // the default, 3
+    Report report;
+    o.cluster_violation = -1.0;
+    EXPECT_THROW(match(a, b, report, o), InputError);
+}
+
 TEST(Correspond, JsonHasBothSkeletonsPairsAndCosts) {
     const test::Figure a = test::creature(), b = test::creature(1.1, 0.2);
     Report report;

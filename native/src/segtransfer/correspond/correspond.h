@@ -39,6 +39,7 @@ struct CorrespondOptions {
     double max_length_ratio = 1.5;    //!< a link pair whose lengths (over the square root of each mesh's area) differ by more than this factor is extended past spurs (spur_length) when that gives a pair of consistent lengths (a knee spur on one side only); 0 = off, else >= 1 (ours)
     double spur_length = 2.0;         //!< for max_length_ratio, only junctions whose other links are terminal links shorter than this x the junction's radius, and than half the link the path goes on along, are passed (ours)
     double cost_floor = 1e-6;         //!< normalised costs below this count as this in the leaf product (eq. 4.7)
+    double cluster_violation = 3.0;   //!< where the two sides' link clusters have different sizes (a limb whose descriptor left its group: a wing cut short), link correspondences that break the clusters are compared too, at (1 + this) x their cost; 0: only cluster-respecting ones, all when none, as the thesis (4.3.2) (ours)
     bool pair_cluster_links = true;   //!< a cluster pair whose two clusters each hold one link (a torso stub between two junctions) pairs those links too, in the direction the pair's matched links give; false: unmatched, as the thesis (4.3.3) (ours)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k, t_d, t_r, epsilon,
@@ -48,7 +49,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k,
                                                 branch_tolerance, max_branches, max_tree_nodes,
                                                 max_seconds, max_link_assignments,
                                                 max_exhaustive_assignments, agd_along_links,
-                                                max_length_ratio, spur_length, cost_floor, pair_cluster_links)
+                                                max_length_ratio, spur_length, cost_floor, cluster_violation,
+                                                pair_cluster_links)
 
 //! A matched pair of key nodes (junctions, terminals, loop ends). Either side may be a cluster
 //! of close junctions taken as one virtual node (4.3.3): its members correspond many-to-many and

@@ -120,11 +120,13 @@ struct Assignment {
     std::vector<double> angles;  //!< per source link: ang (eq. 4.4), or 0
     double c_struct = 0.0, c_spatial = 0.0, cost = 0.0;  //!< eqs. 4.3, 4.5, 4.6
     double c_volume = 0.0;       //!< mean relative volume-descriptor difference of the pairs
+    bool respects_clusters = true;  //!< grouped links to grouped links, one cluster to one cluster
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  //!< target -> source
 };
 
 //! Every cluster-respecting, reflection-free correspondence of the smaller side's links into
-//! the larger side's, cheapest first. `fallback` is set when no correspondence respected the
+//! the larger side's, cheapest first; with options.cluster_violation > 0 the others too, at
+//! (1 + cluster_violation) x their cost. `fallback` is set when no correspondence respected the
 //! clusters (then all are considered); `truncated` when max_link_assignments cut enumeration.
 //! `prior` (or null) is the rotation of the node pair the search came from: it settles the
 //! orientation where the link vectors alone cannot (coplanar links).

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <set>
 
 namespace segtransfer::correspond_detail {
@@ -102,6 +103,26 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
     std::vector<Assignment> out;
     if (nx == 0) return out;
 
+    // Where the two sides' clusters have different sizes (a limb left its group on one side),
+    // the clustering does not say which links go together, and with cluster_violation > 0 every
+    // correspondence is compared, those that break the clusters at (1 + cluster_violation) x
+    // their cost. Else (or with cluster_violation 0) only those that keep the clusters.
+    auto sizes = [](const std::vector<int>& cluster) {
+        std::map<int, int> count;
+        for (int c : cluster) ++count[c];
+        std::vector<int> out;
+        for (const auto& [c, n] : count) out.push_back(n);
+        std::sort(out.begin(), out.end());
+        return out;
+    };
+    const bool soft = options.cluster_violation > 0.0 && sizes(x.cluster) != sizes(y.cluster);
+    // Does x's link i going to y's link j keep the clusters, given the partners of x's links < i?
+    auto respects = [&](const std::vector<int>& xy, int i, int j) {
+        if (grouped(x.cluster, i) != grouped(y.cluster, j)) return false;
+        for (int h = 0; h < i; ++h)
+            if ((x.cluster[h] == x.cluster[i]) != (y.cluster[xy[h]] == y.cluster[j])) return false;
+        return true;
+    };
     std::vector<Eigen::Vector3d> p, q;  // source vectors, target vectors
     auto evaluate = [&](const std::vector<int>& xy, bool allow_reflection) {
         p.clear();
@@ -159,6 +180,7 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
         a.c_spatial = spatial;
         // eq. 4.6, times a volume term (ours): matched links should have alike MSP profiles.
         a.cost = a.c_struct * a.c_spatial * (1.0 + options.volume_weight * a.c_volume);
+        for (int i = 0; i < nx && a.respects_clusters; ++i) a.respects_clusters = respects(xy, i, xy[i]);
         out.push_back(std::move(a));
     };
 
@@ -177,13 +199,7 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
         }
         for (int j = 0; j < ny; ++j) {
             if (used[j]) continue;
-            if (respect) {
-                if (grouped(x.cluster, i) != grouped(y.cluster, j)) continue;
-                bool ok = true;
-                for (int h = 0; h < i && ok; ++h)
-                    ok = (x.cluster[h] == x.cluster[i]) == (y.cluster[xy[h]] == y.cluster[j]);
-                if (!ok) continue;
-            }
+            if (respect && !respects(xy, i, j)) continue;
             used[j] = 1;
             xy[i] = j;
             enumerate(i + 1, respect, allow_reflection);
@@ -230,9 +246,12 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
                   [](const Assignment& a, const Assignment& b) { return a.cost < b.cost; });
         return out;
     }
-    enumerate(0, true, false);
+    enumerate(0, !soft, false);
+    fallback = std::none_of(out.begin(), out.end(), [](const Assignment& a) { return a.respects_clusters; });
+    if (soft && !fallback)
+        for (Assignment& a : out)
+            if (!a.respects_clusters) a.cost *= 1.0 + options.cluster_violation;
     if (out.empty()) {
-        fallback = true;
         enumerated = 0;
         enumerate(0, false, false);
     }

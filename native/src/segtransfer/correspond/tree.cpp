@@ -313,7 +313,13 @@ void Search::expand(State st, std::vector<State>& dfs) {
         dfs.push_back(std::move(st));
         return;
     }
-    for (const Assignment& a : options) max_link_ = std::max(max_link_, a.cost);
+    // The normaliser of eq. 4.7 counts the correspondences that keep the link clusters (all
+    // when none does): those compared at a cluster_violation surcharge would only shrink every
+    // other pair's normalised link cost.
+    const bool any_respects = std::any_of(options.begin(), options.end(),
+                                          [](const Assignment& a) { return a.respects_clusters; });
+    for (const Assignment& a : options)
+        if (a.respects_clusters || !any_respects) max_link_ = std::max(max_link_, a.cost);
     if (std::getenv("ST_CORR_DEBUG")) {
         std::fprintf(stderr, "pair %d (s%d t%d) clusters s:", p.pair, p.s[0], p.t[0]);
         for (int c : s.cluster) std::fprintf(stderr, " %d", c);
@@ -639,6 +645,7 @@ Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& f
     if (!(options.max_length_ratio == 0.0 || options.max_length_ratio >= 1.0))
         throw InputError("correspond.max_length_ratio must be 0 (off) or >= 1");
     if (!(options.spur_length >= 0.0)) throw InputError("correspond.spur_length must be >= 0");
+    if (!(options.cluster_violation >= 0.0)) throw InputError("correspond.cluster_violation must be >= 0");
     StageTimer timer(report, "correspond");
     const auto t0 = Clock::now();
     Correspondence c;
