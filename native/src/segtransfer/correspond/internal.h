@@ -121,6 +121,7 @@ struct Assignment {
     double c_struct = 0.0, c_spatial = 0.0, cost = 0.0;  //!< eqs. 4.3, 4.5, 4.6
     double c_volume = 0.0;       //!< mean relative volume-descriptor difference of the pairs
     bool respects_clusters = true;  //!< grouped links to grouped links, one cluster to one cluster
+    bool surcharged = false;        //!< cost includes the cluster_violation surcharge
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  //!< target -> source
 };
 

@@ -250,7 +250,7 @@ std::vector<Assignment> match_links(const LinkSide& s, const LinkSide& t,
     fallback = std::none_of(out.begin(), out.end(), [](const Assignment& a) { return a.respects_clusters; });
     if (soft && !fallback)
         for (Assignment& a : out)
-            if (!a.respects_clusters) a.cost *= 1.0 + options.cluster_violation;
+            if (!a.respects_clusters) a.cost *= 1.0 + options.cluster_violation, a.surcharged = true;
     if (out.empty()) {
         enumerated = 0;
         enumerate(0, false, false);

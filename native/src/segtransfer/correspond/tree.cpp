@@ -313,13 +313,10 @@ void Search::expand(State st, std::vector<State>& dfs) {
         dfs.push_back(std::move(st));
         return;
     }
-    // The normaliser of eq. 4.7 counts the correspondences that keep the link clusters (all
-    // when none does): those compared at a cluster_violation surcharge would only shrink every
-    // other pair's normalised link cost.
-    const bool any_respects = std::any_of(options.begin(), options.end(),
-                                          [](const Assignment& a) { return a.respects_clusters; });
+    // The normaliser of eq. 4.7 leaves out the correspondences compared at a cluster_violation
+    // surcharge: they would only shrink every other pair's normalised link cost.
     for (const Assignment& a : options)
-        if (a.respects_clusters || !any_respects) max_link_ = std::max(max_link_, a.cost);
+        if (!a.surcharged) max_link_ = std::max(max_link_, a.cost);
     if (std::getenv("ST_CORR_DEBUG")) {
         std::fprintf(stderr, "pair %d (s%d t%d) clusters s:", p.pair, p.s[0], p.t[0]);
         for (int c : s.cluster) std::fprintf(stderr, " %d", c);
