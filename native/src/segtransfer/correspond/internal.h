@@ -126,8 +126,9 @@ struct Assignment {
 };
 
 //! Every cluster-respecting, reflection-free correspondence of the smaller side's links into
-//! the larger side's, cheapest first; with options.cluster_violation > 0 the others too, at
-//! (1 + cluster_violation) x their cost. `fallback` is set when no correspondence respected the
+//! the larger side's, cheapest first; where the two sides' cluster sizes differ and
+//! options.cluster_violation > 0, the others too, at (1 + cluster_violation) x their cost
+//! (Assignment::surcharged). `fallback` is set when no correspondence respected the
 //! clusters (then all are considered); `truncated` when max_link_assignments cut enumeration.
 //! `prior` (or null) is the rotation of the node pair the search came from: it settles the
 //! orientation where the link vectors alone cannot (coplanar links).
