@@ -260,6 +260,44 @@ TEST(Correspond, AWingThatLeftItsGroupStillMeetsAWingWithClusterViolation) {
     EXPECT_THROW(match(a, b, report, o), InputError);
 }
 
+// The legs fork low in the source's body and high in the target's: the link from the body's
+// centre to the foot runs 0.2 at body thickness on the source, 0.5 on the target, then 1.0 of
+// leg on both. By length fraction the target's crotch meets a source node well down the thigh;
+// with radius_along_links the drop from body to leg meets the drop.
+TEST(Correspond, TheDropFromBodyToLegMeetsTheDropWithRadiusAlongLinks) {
+    auto figure = [](double stub) {
+        return test::make_figure(Vec3::Zero(), 0.3,
+                                 {{0, Vec3(0, 0, -stub), 0.3, static_cast<int>(std::lround(stub / 0.1))},  // 1 body
+                                  {1, Vec3(0, 0, -stub - 1.0), 0.1, 10},                                   // 2 leg
+                                  {0, Vec3(0.1, 0, 0.8), 0.2, 8},                                          // 3 head
+                                  {0, Vec3(0, 0.8, 0.2), 0.1, 8},                                          // 4 left arm
+                                  {0, Vec3(0, -0.7, 0.3), 0.1, 8}});                                       // 5 right arm
+    };
+    const test::Figure a = figure(0.2), b = figure(0.5);
+    auto crotch = [](const test::Figure& f, double stub) {  // the node at the end of the body stub
+        int best = -1;
+        for (int n = 0; n < f.skeleton.node_count(); ++n)
+            if (best < 0 || (f.skeleton.nodes[n].position - Vec3(0, 0, -stub)).norm() <
+                                (f.skeleton.nodes[best].position - Vec3(0, 0, -stub)).norm())
+                best = n;
+        return best;
+    };
+    const int sa = crotch(a, 0.2), tb = crotch(b, 0.5);
+    auto miss = [&](const CorrespondOptions& o) {  // how far from the source's crotch the target's lands
+        Report report;
+        const Correspondence c = match(a, b, report, o);
+        EXPECT_GE(c.target_node_match[tb], 0);
+        return (a.skeleton.nodes[c.target_node_match[tb]].position - a.skeleton.nodes[sa].position).norm();
+    };
+    CorrespondOptions o;
+    EXPECT_GT(miss(o), 0.15);  // by length fraction: 0.5 / 1.5 of the source's 1.2, 0.2 down the thigh
+    o.radius_along_links = 1.0;
+    EXPECT_LE(miss(o), 0.1);
+    Report report;
+    o.radius_along_links = -1.0;
+    EXPECT_THROW(match(a, b, report, o), InputError);
+}
+
 TEST(Correspond, JsonHasBothSkeletonsPairsAndCosts) {
     const test::Figure a = test::creature(), b = test::creature(1.1, 0.2);
     Report report;

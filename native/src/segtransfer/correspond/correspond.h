@@ -36,6 +36,7 @@ struct CorrespondOptions {
     int max_link_assignments = 40320; //!< most link correspondences enumerated at one node pair (8!)
     int max_exhaustive_assignments = 720;  //!< above this many possible link correspondences at a node pair (6!), rotations are seeded from the two largest links and the rest assigned greedily by angle (ours)
     bool agd_along_links = false;     //!< along matched limbs (AGD rising on both sides), pair nodes of equal AGD rather than of equal length fraction (ours)
+    double radius_along_links = 0.0;  //!< > 0: along each link pair, pair nodes by a time warping of the two thickness profiles (log radius over the path's median, this weight) and length fractions, so the drop from body to limb meets the drop; 0: by length fraction (4.3.3) (ours)
     double max_length_ratio = 1.5;    //!< a link pair whose lengths (over the square root of each mesh's area) differ by more than this factor is extended past spurs (spur_length) when that gives a pair of consistent lengths (a knee spur on one side only); 0 = off, else >= 1 (ours)
     double spur_length = 2.0;         //!< for max_length_ratio, only junctions whose other links are terminal links shorter than this x the junction's radius, and than half the link the path goes on along, are passed (ours)
     double cost_floor = 1e-6;         //!< normalised costs below this count as this in the leaf product (eq. 4.7)
@@ -48,7 +49,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k,
                                                 volume_weight, max_start_pairs,
                                                 branch_tolerance, max_branches, max_tree_nodes,
                                                 max_seconds, max_link_assignments,
-                                                max_exhaustive_assignments, agd_along_links,
+                                                max_exhaustive_assignments, agd_along_links, radius_along_links,
                                                 max_length_ratio, spur_length, cost_floor, cluster_violation,
                                                 pair_cluster_links)
 

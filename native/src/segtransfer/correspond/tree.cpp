@@ -393,6 +393,59 @@ void agd_positions(const SkeletonGraph& gs, const SkeletonGraph& gt, const std::
     place(gt, b, fb, rb > 0);
 }
 
+// Warps chain b's positions onto chain a's so that their thickness profiles line up: a dynamic
+// time warping of the two node sequences (ends to ends, monotone) whose step cost is `weight` x
+// |difference of log(node radius / the path's median radius)| + |difference of length
+// fraction|; each node of b then takes the mean position of the nodes of a it is aligned with.
+// Where one skeleton's junction sits higher inside the body (legs forking at the waist on one
+// side, at the crotch on the other), the drop from body to limb thickness is paired with the
+// drop, not the same fraction of the length (ours).
+void radius_positions(const Skeleton& s, const Skeleton& t, const std::vector<int>& a,
+                      const std::vector<int>& b, const std::vector<double>& fa, std::vector<double>& fb,
+                      double weight) {
+    const size_t n = a.size(), m = b.size();
+    if (n < 3 || m < 3) return;
+    auto profile = [](const Skeleton& g, const std::vector<int>& c) {
+        std::vector<double> r;
+        for (int x : c) r.push_back(std::max(g.nodes[x].radius, 1e-300));
+        std::vector<double> sorted = r;
+        std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+        const double median = sorted[sorted.size() / 2];
+        for (double& x : r) x = std::log(x / median);
+        return r;
+    };
+    const std::vector<double> ra = profile(s, a), rb = profile(t, b);
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<double> d(n * m, inf);
+    auto at = [&](size_t i, size_t j) -> double& { return d[i * m + j]; };
+    auto step = [&](size_t i, size_t j) { return weight * std::abs(ra[i] - rb[j]) + std::abs(fa[i] - fb[j]); };
+    for (size_t i = 0; i < n; ++i)
+        for (size_t j = 0; j < m; ++j) {
+            double best = i == 0 && j == 0 ? 0.0 : inf;
+            if (i > 0) best = std::min(best, at(i - 1, j));
+            if (j > 0) best = std::min(best, at(i, j - 1));
+            if (i > 0 && j > 0) best = std::min(best, at(i - 1, j - 1));
+            at(i, j) = best + step(i, j);
+        }
+    std::vector<double> sum(m, 0.0);
+    std::vector<int> count(m, 0);
+    size_t i = n - 1, j = m - 1;
+    while (true) {
+        sum[j] += fa[i], ++count[j];
+        if (i == 0 && j == 0) break;
+        // Back along the cheapest predecessor (diagonal first on ties).
+        double bd = inf;
+        int move = 0;
+        if (i > 0 && j > 0) bd = at(i - 1, j - 1), move = 0;
+        if (i > 0 && at(i - 1, j) < bd) bd = at(i - 1, j), move = 1;
+        if (j > 0 && at(i, j - 1) < bd) bd = at(i, j - 1), move = 2;
+        if (move == 0) --i, --j;
+        else if (move == 1) --i;
+        else --j;
+    }
+    for (size_t k = 0; k < m; ++k) fb[k] = sum[k] / count[k];
+}
+
 // For each node of chain a: the node of chain b at the nearest fraction of the path length.
 void map_along(const std::vector<int>& a, const std::vector<double>& fa, const std::vector<int>& b,
                const std::vector<double>& fb, std::vector<int>& match, bool a_is_source,
@@ -470,6 +523,8 @@ Correspondence Search::result(const State& st) const {
         lp.angle = m.angle;
         std::vector<double> fs = fractions(s, lp.source_nodes), ft = fractions(t, lp.target_nodes);
         if (o_.agd_along_links) agd_positions(gs_, gt_, lp.source_nodes, lp.target_nodes, fs, ft);
+        else if (o_.radius_along_links > 0.0)
+            radius_positions(s, t, lp.source_nodes, lp.target_nodes, fs, ft, o_.radius_along_links);
         map_along(lp.source_nodes, fs, lp.target_nodes, ft, c.source_node_match, true, c.node_pairs);
         map_along(lp.target_nodes, ft, lp.source_nodes, fs, c.target_node_match, false, c.node_pairs);
         for (int a : lp.source_links)
@@ -643,6 +698,7 @@ Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& f
         throw InputError("correspond.max_length_ratio must be 0 (off) or >= 1");
     if (!(options.spur_length >= 0.0)) throw InputError("correspond.spur_length must be >= 0");
     if (!(options.cluster_violation >= 0.0)) throw InputError("correspond.cluster_violation must be >= 0");
+    if (!(options.radius_along_links >= 0.0)) throw InputError("correspond.radius_along_links must be >= 0");
     StageTimer timer(report, "correspond");
     const auto t0 = Clock::now();
     Correspondence c;
