@@ -45,6 +45,10 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f);
 //! Half-links leaving a cluster of key nodes, links inside the cluster left out.
 std::vector<HalfLink> external_links(const SkeletonGraph& g, const std::vector<int>& cluster);
 
+//! The links inside a cluster of key nodes (between two of its members), each once, as the
+//! half-link in its forward direction.
+std::vector<HalfLink> internal_links(const SkeletonGraph& g, const std::vector<int>& cluster);
+
 //! Size of the sub-skeleton behind each half-link (4.2): total length of the links reached
 //! without entering the cluster, over the skeleton's length, divided by the number of the
 //! half-links that reach the same sub-skeleton (loops).

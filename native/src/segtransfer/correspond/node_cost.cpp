@@ -131,6 +131,15 @@ std::vector<HalfLink> external_links(const SkeletonGraph& g, const std::vector<i
     return out;
 }
 
+std::vector<HalfLink> internal_links(const SkeletonGraph& g, const std::vector<int>& cluster) {
+    std::vector<HalfLink> out;
+    auto inside = [&](int n) { return std::find(cluster.begin(), cluster.end(), n) != cluster.end(); };
+    for (int c : cluster)
+        for (const HalfLink& h : g.leaving[c])
+            if (h.forward && h.far != c && inside(h.far)) out.push_back(h);
+    return out;
+}
+
 namespace {
 
 // Links reachable from h without entering the cluster (h itself included), and the cluster

@@ -114,12 +114,8 @@ int Search::accept_pair(State& st, std::vector<int> cs, std::vector<int> ct, dou
     for (int n : cs) st.s_owner[n] = id;
     for (int n : ct) st.t_owner[n] = id;
     // Links inside a cluster are collapsed into the virtual node: unmatched (4.3.3).
-    for (int n : cs)
-        for (const HalfLink& h : gs_.leaving[n])
-            if (h.far != n && std::find(cs.begin(), cs.end(), h.far) != cs.end()) st.s_link_used[h.link] = 1;
-    for (int n : ct)
-        for (const HalfLink& h : gt_.leaving[n])
-            if (h.far != n && std::find(ct.begin(), ct.end(), h.far) != ct.end()) st.t_link_used[h.link] = 1;
+    for (const HalfLink& h : internal_links(gs_, cs)) st.s_link_used[h.link] = 1;
+    for (const HalfLink& h : internal_links(gt_, ct)) st.t_link_used[h.link] = 1;
     KeyNodePair p;
     p.source = std::move(cs);
     p.target = std::move(ct);
@@ -214,12 +210,16 @@ void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int fr
         const size_t tries = std::min<size_t>(order.size(), 512);
         for (size_t i = 0; i < tries && !found; ++i) {
             const auto [u, v] = order[i].second;
-            std::vector<HalfLink> ps = rs.path_to(u), pt = rt.path_to(v);
-            if (direct && !(spurs_only(gs_, ps) && spurs_only(gt_, pt))) continue;
+            // The paths are needed up front only to check them for spurs.
+            std::vector<HalfLink> ps, pt;
+            if (direct) {
+                ps = rs.path_to(u), pt = rt.path_to(v);
+                if (!(spurs_only(gs_, ps) && spurs_only(gt_, pt))) continue;
+            }
             if (try_pair(u, v, eu, ev, ec)) {
                 found = true;
-                m.s_path = std::move(ps);
-                m.t_path = std::move(pt);
+                m.s_path = direct ? std::move(ps) : rs.path_to(u);
+                m.t_path = direct ? std::move(pt) : rt.path_to(v);
             }
         }
         if (!found && !direct) {
@@ -466,15 +466,7 @@ void map_along(const std::vector<int>& a, const std::vector<double>& fa, const s
 bool Search::cluster_link_pair(const State& st, int id, PathMatch& out) const {
     const KeyNodePair& p = st.pairs[id];
     if (p.source.size() < 2 || p.target.size() < 2) return false;
-    auto inside = [](const SkeletonGraph& g, const std::vector<int>& cluster) {
-        std::vector<HalfLink> links;
-        for (int n : cluster)
-            for (const HalfLink& h : g.leaving[n])
-                if (h.forward && h.far != n && std::find(cluster.begin(), cluster.end(), h.far) != cluster.end())
-                    links.push_back(h);
-        return links;
-    };
-    const std::vector<HalfLink> ls = inside(gs_, p.source), lt = inside(gt_, p.target);
+    const std::vector<HalfLink> ls = internal_links(gs_, p.source), lt = internal_links(gt_, p.target);
     if (ls.size() != 1 || lt.size() != 1) return false;
     const HalfLink hs = ls.front(), ht = lt.front();
     auto vote = [&](int a, int b) {  // +1: a (source) at hs.from with b (target) at ht.from
