@@ -122,22 +122,26 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
     return g;
 }
 
-std::vector<HalfLink> external_links(const SkeletonGraph& g, const std::vector<int>& cluster) {
+namespace {
+
+// The half-links leaving members of `cluster` that `keep(h, member, far end in the cluster)`.
+template <class Keep>
+std::vector<HalfLink> cluster_links(const SkeletonGraph& g, const std::vector<int>& cluster, Keep keep) {
     std::vector<HalfLink> out;
-    auto inside = [&](int n) { return std::find(cluster.begin(), cluster.end(), n) != cluster.end(); };
     for (int c : cluster)
         for (const HalfLink& h : g.leaving[c])
-            if (!(inside(h.far) && h.far != c)) out.push_back(h);
+            if (keep(h, c, std::find(cluster.begin(), cluster.end(), h.far) != cluster.end())) out.push_back(h);
     return out;
 }
 
+}  // namespace
+
+std::vector<HalfLink> external_links(const SkeletonGraph& g, const std::vector<int>& cluster) {
+    return cluster_links(g, cluster, [](const HalfLink& h, int c, bool in) { return !(in && h.far != c); });
+}
+
 std::vector<HalfLink> internal_links(const SkeletonGraph& g, const std::vector<int>& cluster) {
-    std::vector<HalfLink> out;
-    auto inside = [&](int n) { return std::find(cluster.begin(), cluster.end(), n) != cluster.end(); };
-    for (int c : cluster)
-        for (const HalfLink& h : g.leaving[c])
-            if (h.forward && h.far != c && inside(h.far)) out.push_back(h);
-    return out;
+    return cluster_links(g, cluster, [](const HalfLink& h, int c, bool in) { return h.forward && in && h.far != c; });
 }
 
 namespace {
