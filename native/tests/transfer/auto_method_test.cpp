@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 using namespace segtransfer;
@@ -326,6 +328,7 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
         o.skeleton_transfer.cross_realizations = cross;
         o.skeleton_transfer.thickness_weight = thickness_weight;
         o.skeleton_transfer.matched_weight = matched_weight;
+        o.skeleton_transfer.vote_temperature = 0.0;  // the kept realization as it is (the vote: below)
         o.analysis.canonical_order = flipped != o.analysis.canonical_order;
         Report report;
         auto results = transfer_labels(source, source_shape.labels, {&posed}, o, Progress(), report);
@@ -580,6 +583,106 @@ TEST(SkeletonSecondOpinion, TheConsensusKeepsALoneDrawFromWinningByAHair) {
     EXPECT_EQ(choose_realization({{true, 0.30, 0.0, 0.0, -1.0}, {true, 0.30, 0.0, 0.0, 0.9}}, 1.0, 0.3,
                                  0.5),
               0);
+}
+
+TEST(SkeletonSecondOpinion, RealizationsVoteWithWeightsThatFallWithHowFarBehindTheyMeasure) {
+    // objectives (areas + thicknesses, no matched share, no consensus): 0.10 (kept), 0.12,
+    // 0.30, failed, 0.10 + 1.0 (too far behind to count at 0.1)
+    const std::vector<RealizationScore> scores = {
+        {true, 0.10, 0.0}, {true, 0.12, 0.0}, {true, 0.30, 0.0}, {false, 0.0, 0.0}, {true, 1.10, 0.0}};
+    const std::vector<Voter> voters = realization_voters(scores, 0, 1.0, 0.0, 0.0, 0.1);
+    ASSERT_EQ(voters.size(), 3u);
+    EXPECT_EQ(voters[0].realization, 0);
+    EXPECT_DOUBLE_EQ(voters[0].weight, 1.0);
+    EXPECT_EQ(voters[1].realization, 1);
+    EXPECT_NEAR(voters[1].weight, std::exp(-0.2), 1e-12);
+    EXPECT_EQ(voters[2].realization, 2);
+    EXPECT_NEAR(voters[2].weight, std::exp(-2.0), 1e-12);
+    // the kept one need not be the first; one that measures better than the kept weighs 1
+    const std::vector<Voter> from_second = realization_voters(scores, 1, 1.0, 0.0, 0.0, 0.1);
+    ASSERT_EQ(from_second.size(), 3u);
+    EXPECT_EQ(from_second[0].realization, 1);
+    EXPECT_DOUBLE_EQ(from_second[1].weight, 1.0);
+    // temperature 0: only the kept one; no kept one: no voter
+    EXPECT_EQ(realization_voters(scores, 0, 1.0, 0.0, 0.0, 0.0).size(), 1u);
+    EXPECT_TRUE(realization_voters(scores, -1, 1.0, 0.0, 0.0, 0.1).empty());
+    // The vote per triangle: two that agree outweigh the kept one only together.
+    const std::vector<int> kept = {0, 0, 1, 2, -1}, a = {1, 0, 2, 2, 3}, b = {1, 0, 2, 1, 3};
+    EXPECT_EQ(vote_labels({&kept, &a, &b}, {1.0, 0.6, 0.6}), (std::vector<int>{1, 0, 2, 2, 3}));
+    EXPECT_EQ(vote_labels({&kept, &a, &b}, {1.0, 0.4, 0.4}), kept);
+    // a tie goes to the kept one's label; -1 is a label like the others
+    EXPECT_EQ(vote_labels({&kept, &a}, {1.0, 1.0}), kept);
+    EXPECT_EQ(vote_labels({&a, &kept, &kept}, {1.0, 0.5, 0.5}), a);
+    EXPECT_EQ(vote_labels({&kept}, {1.0}), kept);
+    EXPECT_THROW(vote_labels({}, {}), InputError);
+    EXPECT_THROW(vote_labels({&kept, &a}, {1.0}), InputError);
+    const std::vector<int> shorter = {0, 1};
+    EXPECT_THROW(vote_labels({&kept, &shorter}, {1.0, 1.0}), InputError);
+    EXPECT_DOUBLE_EQ(SkeletonTransferOptions{}.vote_temperature, 0.15);
+}
+
+TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndJudgedAndTheTemperatureIsChecked) {
+    // On a posed figure: with the vote, the result is the per-triangle weighted vote of the
+    // realizations the report lists, and its part areas are the ones reported for auto's gates.
+    const PosedPair pair = posed_pair();
+    auto run = [&](double temperature) {
+        TransferOptions o;
+        o.method = "skeleton";
+        o.skeleton_transfer.draws = 2;
+        o.skeleton_transfer.vote_temperature = temperature;
+        Report report;
+        auto results =
+            transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
+        EXPECT_TRUE(results[0].ok) << results[0].error;
+        return results[0];
+    };
+    const TargetResult off = run(0.0), hot = run(1e6);
+    ASSERT_TRUE(off.ok && hot.ok);
+    EXPECT_FALSE(off.report.data().at("skeleton_second_opinion").contains("voters"));
+    const auto& d = hot.report.data().at("skeleton_second_opinion");
+    ASSERT_TRUE(d.contains("voters"));
+    const auto& voters = d.at("voters");
+    ASSERT_EQ(voters.size(), 4u);  // every realization, at about weight 1 each
+    EXPECT_EQ(voters[0].at("realization"), d.at("chosen"));
+    EXPECT_DOUBLE_EQ(voters[0].at("weight").get<double>(), 1.0);
+    for (const auto& v : voters) EXPECT_GT(v.at("weight").get<double>(), 0.999);
+    // the same choice either way; the kept realization's labels are what the vote started from
+    EXPECT_EQ(d.at("chosen"), off.report.data().at("skeleton_second_opinion").at("chosen"));
+    const double agreement = d.at("vote_agreement_with_chosen").get<double>();
+    const auto posed_tri = [&](const std::vector<int>& l) {
+        return triangle_labels_from_polygons(pair.posed, l);
+    };
+    EXPECT_NEAR(agreement, label_agreement(pair.posed, posed_tri(hot.labels), posed_tri(off.labels)),
+                1e-9);
+    EXPECT_GT(agreement, 0.5);
+    EXPECT_LT(agreement, 0.99);  // four realizations that differ: the vote moved triangles (0.91)
+    // auto's gates read the voted labels' part areas
+    TransferOptions o;
+    o.method = "auto";
+    o.skeleton_transfer.draws = 2;
+    o.skeleton_transfer.vote_temperature = 1e6;
+    Report report;
+    const auto automatic =
+        transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
+    ASSERT_TRUE(automatic[0].ok) << automatic[0].error;
+    EXPECT_EQ(automatic[0].alternatives.at("skeleton"), hot.labels);
+    const auto source_shares = part_area_shares(
+        pair.source, triangle_labels_from_polygons(pair.source, pair.source_shape.labels.ids));
+    EXPECT_NEAR(automatic[0].report.data().at("auto").at("skeleton").at("share_distance").get<double>(),
+                share_distance(part_area_shares(pair.posed, posed_tri(hot.labels)), source_shares),
+                1e-9);
+    // invalid temperatures are input errors that name the option
+    for (double bad : {-0.1, std::numeric_limits<double>::infinity()}) {
+        TransferOptions o;
+        o.skeleton_transfer.vote_temperature = bad;
+        Report report;
+        try {
+            PreparedSource(pair.source, pair.source_shape.labels, o, report);
+            ADD_FAILURE() << "accepted " << bad;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("vote_temperature"), std::string::npos);
+        }
+    }
 }
 
 TEST(SkeletonSecondOpinion, TheMatchedShareTellsApartRealizationsWhosePartsMeasureAlike) {

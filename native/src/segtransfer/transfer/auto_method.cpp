@@ -37,6 +37,13 @@ double share_distance(const AreaShares& a, const AreaShares& b) {
     return 0.5 * d;
 }
 
+double realization_objective(const RealizationScore& score, double thickness_weight,
+                             double matched_weight, double consensus_weight) {
+    return judged_distance(score.share_distance, score.thickness_distance, thickness_weight) -
+           matched_weight * std::max(0.0, score.matched_share) +
+           (score.consensus >= 0.0 ? consensus_weight * (1.0 - score.consensus) : 0.0);
+}
+
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
                        double matched_weight, double consensus_weight) {
     int k = -1;
@@ -44,12 +51,60 @@ int choose_realization(const std::vector<RealizationScore>& scores, double thick
     for (size_t i = 0; i < scores.size(); ++i) {
         if (!scores[i].ok) continue;
         const double s =
-            judged_distance(scores[i].share_distance, scores[i].thickness_distance, thickness_weight) -
-            matched_weight * std::max(0.0, scores[i].matched_share) +
-            (scores[i].consensus >= 0.0 ? consensus_weight * (1.0 - scores[i].consensus) : 0.0);
+            realization_objective(scores[i], thickness_weight, matched_weight, consensus_weight);
         if (k < 0 || s < best) k = static_cast<int>(i), best = s;
     }
     return k;
+}
+
+std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
+                                      double thickness_weight, double matched_weight,
+                                      double consensus_weight, double temperature) {
+    std::vector<Voter> voters;
+    if (kept < 0 || kept >= static_cast<int>(scores.size())) return voters;
+    voters.push_back({kept, 1.0});
+    if (!(temperature > 0.0)) return voters;
+    const double base =
+        realization_objective(scores[kept], thickness_weight, matched_weight, consensus_weight);
+    for (size_t i = 0; i < scores.size(); ++i) {
+        if (static_cast<int>(i) == kept || !scores[i].ok) continue;
+        const double d =
+            realization_objective(scores[i], thickness_weight, matched_weight, consensus_weight) -
+            base;
+        const double w = std::exp(-std::max(0.0, d) / temperature);
+        if (w >= 1e-3) voters.push_back({static_cast<int>(i), w});
+    }
+    return voters;
+}
+
+std::vector<int> vote_labels(const std::vector<const std::vector<int>*>& labelings,
+                             const std::vector<double>& weights) {
+    if (labelings.empty() || !labelings[0]) throw InputError("vote_labels: no labeling to vote");
+    if (weights.size() != labelings.size())
+        throw InputError("vote_labels: " + std::to_string(weights.size()) + " weights for " +
+                         std::to_string(labelings.size()) + " labelings");
+    const size_t n = labelings[0]->size();
+    for (const std::vector<int>* l : labelings)
+        if (!l || l->size() != n) throw InputError("vote_labels: labelings of different sizes");
+    std::vector<int> out(n);
+    std::vector<std::pair<int, double>> sums;  // (label, summed weight), in first-seen order
+    for (size_t t = 0; t < n; ++t) {
+        sums.clear();
+        for (size_t i = 0; i < labelings.size(); ++i) {
+            const int label = (*labelings[i])[t];
+            auto it = std::find_if(sums.begin(), sums.end(),
+                                   [label](const auto& c) { return c.first == label; });
+            if (it == sums.end())
+                sums.emplace_back(label, weights[i]);
+            else
+                it->second += weights[i];
+        }
+        // The first of the heaviest: the first labeling's label wins a tie.
+        out[t] = std::max_element(sums.begin(), sums.end(), [](const auto& a, const auto& b) {
+                     return a.second < b.second;
+                 })->first;
+    }
+    return out;
 }
 
 std::vector<double> realization_consensus(const std::vector<std::vector<nlohmann::json>>& pairwise) {

@@ -71,12 +71,37 @@ inline double judged_distance(double share_distance, double thickness_distance,
     return share_distance + thickness_weight * thickness_distance;
 }
 
+//! What the realization choice minimises for one realization (choose_realization).
+double realization_objective(const RealizationScore& score, double thickness_weight,
+                             double matched_weight, double consensus_weight);
+
 //! The realization to keep: the first of the least share_distance + thickness_weight x
 //! thickness_distance - matched_weight x matched_share (an unknown share counts as 0) +
 //! consensus_weight x (1 - consensus) (an unknown consensus adds nothing) among those that
 //! ran; -1 when none did.
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
                        double matched_weight = 0.0, double consensus_weight = 0.0);
+
+//! One realization's vote (skeleton_transfer.vote_temperature): which, and its weight.
+struct Voter {
+    int realization = 0;
+    double weight = 1.0;
+};
+
+//! The realizations that vote: the kept one (`kept`, weight 1, first) and every other that ran,
+//! with weight exp(-d / temperature), d >= 0 by how much its objective (realization_objective)
+//! exceeds the kept one's, where that weight is at least 0.001; only the kept one when
+//! temperature <= 0.
+std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
+                                      double thickness_weight, double matched_weight,
+                                      double consensus_weight, double temperature);
+
+//! Per triangle, the label of the largest summed weight over `labelings` (-1, unlabelled,
+//! counts as a label); among tied labels the one seen first in labeling order wins (the first
+//! labeling's, when it is among them). Throws InputError when there is no labeling, they
+//! differ in size or the weights are not one per labeling.
+std::vector<int> vote_labels(const std::vector<const std::vector<int>*>& labelings,
+                             const std::vector<double>& weights);
 
 //! Each realization's mean agreement with the others that ran, from their pairwise
 //! agreements (`pairwise[i][j]`, null where either failed): -1 where there is no other.

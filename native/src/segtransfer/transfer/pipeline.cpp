@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -444,6 +445,24 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         records.push_back({runs[i].pairing.name, errors[i], scores[i], correspondences[i]});
     }
     report.data()["skeleton_second_opinion"] = second_opinion_record(records, k, pairwise, report);
+    const std::vector<Voter> voters = realization_voters(
+        scores, k, so.thickness_weight, so.matched_weight, so.consensus_weight, so.vote_temperature);
+    std::vector<int> voted;
+    if (voters.size() > 1) {
+        std::vector<const std::vector<int>*> labelings;
+        std::vector<double> weights;
+        nlohmann::json record_voters = nlohmann::json::array();
+        for (const Voter& v : voters) {
+            labelings.push_back(&runs[v.realization].run.labels);
+            weights.push_back(v.weight);
+            record_voters.push_back(
+                {{"realization", runs[v.realization].pairing.name}, {"weight", v.weight}});
+        }
+        voted = vote_labels(labelings, weights);
+        nlohmann::json& record = report.data()["skeleton_second_opinion"];
+        record["voters"] = record_voters;
+        record["vote_agreement_with_chosen"] = label_agreement(target, voted, runs[k].run.labels);
+    }
     SkeletonRun out = std::move(runs[k].run);
     for (size_t i = 0; i < runs.size(); ++i) {
         if (runs[i].error) continue;
@@ -452,6 +471,13 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         if (out.least_share_distance < 0 || d < out.least_share_distance) out.least_share_distance = d;
         out.realizations.emplace_back(runs[i].pairing.name,
                                       kept ? out.labels : std::move(runs[i].run.labels));
+    }
+    if (!voted.empty()) {
+        // The vote's labels, judged as a realization's are (the areas the gates of auto read).
+        out.labels = std::move(voted);
+        const RealizationScore score = judge(*body, out.labels);
+        out.share_distance = score.share_distance;
+        out.thickness_distance = score.thickness_distance;
     }
     return out;
 }
@@ -598,6 +624,9 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         options.skeleton_transfer.second_opinion && (draws < 2 || draws > 6))
         throw InputError("option 'skeleton_transfer.draws' must be in 2..6, got " +
                          std::to_string(draws));
+    if (const double t = options.skeleton_transfer.vote_temperature; !(t >= 0.0 && std::isfinite(t)))
+        throw InputError("option 'skeleton_transfer.vote_temperature' must be a number >= 0, got " +
+                         std::to_string(t));
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
