@@ -55,6 +55,15 @@ PosedPair posed_pair() {
     return pair;
 }
 
+// The source's labels transferred onto the posed figure with `o`; the run must succeed.
+TargetResult transfer_posed(const PosedPair& pair, const TransferOptions& o) {
+    Report report;
+    auto results =
+        transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
+    EXPECT_TRUE(results[0].ok) << results[0].error;
+    return results[0];
+}
+
 }  // namespace
 
 TEST(AutoMethod, AreaSharesAreAreaWeightedAndSparseLabelsAreFine) {
@@ -455,11 +464,7 @@ TEST(SkeletonSecondOpinion, FourDrawsAddBothNumberingsAtOneHopMore) {
         o.skeleton_transfer.second_opinion = second_opinion;
         o.skeleton_transfer.draws = draws;
         o.analysis.msp_skip_hops_offset = offset;
-        Report report;
-        auto results =
-            transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
-        EXPECT_TRUE(results[0].ok) << results[0].error;
-        return results[0];
+        return transfer_posed(pair, o);
     };
     const TargetResult two = run(2), four = run(4), third = run(1, false, 1);
     const TargetResult first = run(1, false, 0);
@@ -630,11 +635,7 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndJudgedAndTheTemperatureI
         o.method = "skeleton";
         o.skeleton_transfer.draws = 2;
         o.skeleton_transfer.vote_temperature = temperature;
-        Report report;
-        auto results =
-            transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
-        EXPECT_TRUE(results[0].ok) << results[0].error;
-        return results[0];
+        return transfer_posed(pair, o);
     };
     const TargetResult off = run(0.0), hot = run(1e6);
     ASSERT_TRUE(off.ok && hot.ok);
@@ -661,14 +662,12 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndJudgedAndTheTemperatureI
     o.method = "auto";
     o.skeleton_transfer.draws = 2;
     o.skeleton_transfer.vote_temperature = 1e6;
-    Report report;
-    const auto automatic =
-        transfer_labels(pair.source, pair.source_shape.labels, {&pair.posed}, o, Progress(), report);
-    ASSERT_TRUE(automatic[0].ok) << automatic[0].error;
-    EXPECT_EQ(automatic[0].alternatives.at("skeleton"), hot.labels);
+    const TargetResult automatic = transfer_posed(pair, o);
+    ASSERT_TRUE(automatic.ok);
+    EXPECT_EQ(automatic.alternatives.at("skeleton"), hot.labels);
     const auto source_shares = part_area_shares(
         pair.source, triangle_labels_from_polygons(pair.source, pair.source_shape.labels.ids));
-    EXPECT_NEAR(automatic[0].report.data().at("auto").at("skeleton").at("share_distance").get<double>(),
+    EXPECT_NEAR(automatic.report.data().at("auto").at("skeleton").at("share_distance").get<double>(),
                 share_distance(part_area_shares(pair.posed, posed_tri(hot.labels)), source_shares),
                 1e-9);
     // invalid temperatures are input errors that name the option
