@@ -252,12 +252,23 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
         }
         const auto& rigid_agreement = d.at("skeleton").at("realization_agreement");
         EXPECT_EQ(rigid_agreement.size(), n);
-        EXPECT_DOUBLE_EQ(rigid_agreement.at(second.at("chosen").get<std::string>()).get<double>(),
-                         d.at("skeleton").at("agreement").get<double>());
-        if (!r.report.data().at("auto").contains("parts"))
-            EXPECT_EQ(r.alternatives.at("skeleton"),
-                      r.alternatives.at("skeleton realization: " +
-                                        second.at("chosen").get<std::string>()));
+        const std::string chosen = second.at("chosen");
+        const std::vector<int>& kept = r.alternatives.at("skeleton realization: " + chosen);
+        if (!second.contains("voters")) {
+            // one voter: the skeleton result is the kept realization
+            EXPECT_DOUBLE_EQ(rigid_agreement.at(chosen).get<double>(),
+                             d.at("skeleton").at("agreement").get<double>());
+            if (!r.report.data().at("auto").contains("parts"))
+                EXPECT_EQ(r.alternatives.at("skeleton"), kept);
+        } else {
+            // the realizations voted (skeleton_transfer.vote_temperature): the kept one first
+            EXPECT_EQ(second.at("voters")[0].at("realization"), chosen);
+            const Mesh& m = &r == &results[0] ? source : posed;
+            if (!r.report.data().at("auto").contains("parts"))
+                EXPECT_NEAR(label_agreement(m, triangle_labels_from_polygons(m, r.alternatives.at("skeleton")),
+                                            triangle_labels_from_polygons(m, kept)),
+                            second.at("vote_agreement_with_chosen").get<double>(), 1e-9);
+        }
     }
     // Onto itself the alignment is exact: nearest decides and returns the source's labels.
     EXPECT_EQ(results[0].report.data().at("auto").at("method"), "nearest");
