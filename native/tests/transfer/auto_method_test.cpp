@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -637,9 +638,9 @@ TEST(SkeletonSecondOpinion, RealizationsVoteWithWeightsThatFallWithHowFarBehindT
     EXPECT_DOUBLE_EQ(SkeletonTransferOptions{}.vote_temperature, 0.15);
 }
 
-TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndJudgedAndTheTemperatureIsChecked) {
+TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndTheTemperatureIsChecked) {
     // On a posed figure: with the vote, the result is the per-triangle weighted vote of the
-    // realizations the report lists, and its part areas are the ones reported for auto's gates.
+    // realizations the report lists; auto's gates read the kept realization's part areas.
     const PosedPair pair = posed_pair();
     auto run = [&](double temperature) {
         TransferOptions o;
@@ -668,7 +669,7 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndJudgedAndTheTemperatureI
                 1e-9);
     EXPECT_GT(agreement, 0.5);
     EXPECT_LT(agreement, 0.99);  // four realizations that differ: the vote moved triangles (0.91)
-    // auto's gates read the voted labels' part areas
+    // auto's gates read the kept realization's part areas, not the vote's
     TransferOptions o;
     o.method = "auto";
     o.skeleton_transfer.draws = 2;
@@ -678,9 +679,15 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndJudgedAndTheTemperatureI
     EXPECT_EQ(automatic.alternatives.at("skeleton"), hot.labels);
     const auto source_shares = part_area_shares(
         pair.source, triangle_labels_from_polygons(pair.source, pair.source_shape.labels.ids));
-    EXPECT_NEAR(automatic.report.data().at("auto").at("skeleton").at("share_distance").get<double>(),
-                share_distance(part_area_shares(pair.posed, posed_tri(hot.labels)), source_shares),
-                1e-9);
+    const auto& kept_record = automatic.report.data().at("skeleton_second_opinion");
+    const std::vector<std::string> names = kept_record.at("realizations");
+    const size_t kept = std::find(names.begin(), names.end(), kept_record.at("chosen")) - names.begin();
+    ASSERT_LT(kept, names.size());
+    const double kept_share = kept_record.at("share_distance")[kept];
+    EXPECT_DOUBLE_EQ(automatic.report.data().at("auto").at("skeleton").at("share_distance").get<double>(),
+                     kept_share);
+    EXPECT_NE(share_distance(part_area_shares(pair.posed, posed_tri(hot.labels)), source_shares),
+              kept_share);
     // invalid temperatures are input errors that name the option
     for (double bad : {-0.1, std::numeric_limits<double>::infinity()}) {
         TransferOptions o;

@@ -472,13 +472,10 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         out.realizations.emplace_back(runs[i].pairing.name,
                                       kept ? out.labels : std::move(runs[i].run.labels));
     }
-    if (!voted.empty()) {
-        // The vote's labels, judged as a realization's are (the areas the gates of auto read).
-        out.labels = std::move(voted);
-        const RealizationScore score = judge(*body, out.labels);
-        out.share_distance = score.share_distance;
-        out.thickness_distance = score.thickness_distance;
-    }
+    // The vote's labels are the result; auto's gates read the kept realization's measures (the
+    // thresholds were set on the measures of chosen realizations; a vote's borders measure
+    // farther from the source's parts than the least judged realization's do).
+    if (!voted.empty()) out.labels = std::move(voted);
     return out;
 }
 
