@@ -129,7 +129,11 @@ bool guided_candidate_wins(double agreement, double to_beat, const RealizationSc
 }
 
 double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b) {
-    const auto areas = triangle_areas(mesh);
+    return label_agreement(triangle_areas(mesh), a, b);
+}
+
+double label_agreement(const std::vector<double>& areas, const std::vector<int>& a,
+                       const std::vector<int>& b) {
     double same = 0, total = 0;
     for (size_t t = 0; t < areas.size() && t < a.size() && t < b.size(); ++t) {
         total += areas[t];

@@ -152,6 +152,10 @@ bool guided_candidate_wins(double agreement, double to_beat, const RealizationSc
 //! Area-weighted share of the triangles where two labellings of one mesh agree.
 double label_agreement(const Mesh& mesh, const std::vector<int>& a, const std::vector<int>& b);
 
+//! The same from the mesh's triangle areas (triangle_areas), for many labellings of one mesh.
+double label_agreement(const std::vector<double>& areas, const std::vector<int>& a,
+                       const std::vector<int>& b);
+
 //! One method's result on a target, as the chooser sees it.
 struct AutoCandidate {
     bool ok = false;

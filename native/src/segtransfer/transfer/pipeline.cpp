@@ -420,6 +420,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     // `agreement`) and each one's mean agreement with the others (skeleton_transfer.
     // consensus_weight).
     const size_t n = runs.size();
+    const std::vector<double> areas = triangle_areas(target);  // for every agreement below
     std::vector<std::vector<nlohmann::json>> pairwise(n, std::vector<nlohmann::json>(n));
     for (size_t i = 0; i < n; ++i) {
         if (runs[i].error) continue;
@@ -427,7 +428,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         for (size_t j = i + 1; j < n; ++j)
             if (!runs[j].error)
                 pairwise[i][j] = pairwise[j][i] =
-                    label_agreement(target, runs[i].run.labels, runs[j].run.labels);
+                    label_agreement(areas, runs[i].run.labels, runs[j].run.labels);
     }
     const std::vector<double> consensus = realization_consensus(pairwise);
     for (size_t i = 0; i < n; ++i) scores[i].consensus = consensus[i];
@@ -461,7 +462,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         voted = vote_labels(labelings, weights);
         nlohmann::json& record = report.data()["skeleton_second_opinion"];
         record["voters"] = record_voters;
-        record["vote_agreement_with_chosen"] = label_agreement(target, voted, runs[k].run.labels);
+        record["vote_agreement_with_chosen"] = label_agreement(areas, voted, runs[k].run.labels);
     }
     SkeletonRun out = std::move(runs[k].run);
     for (size_t i = 0; i < runs.size(); ++i) {
@@ -522,9 +523,10 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     // The skeleton result picks among rigid alignments of nearly equal fit (symmetric shapes
     // have several: an airplane upside down fits almost as well).
     size_t guided = 0;  // which alignment candidate labels the rigid result
+    const std::vector<double> areas = triangle_areas(target);  // for every agreement below
     RealizationScore rigid_score = judge(body, rigid.triangle_labels);  // of the labels kept
     if (skel.ok && ao.guide_rigid) {
-        const double first = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
+        const double first = label_agreement(areas, rigid.triangle_labels, skel.triangle_labels);
         double best = first + ao.min_agreement_gain;  // to beat
         const RealizationScore best_fit = rigid_score;
         size_t chosen = 0;
@@ -535,7 +537,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
             Report scratch;  // the first candidate's warnings were reported already
             auto candidate = nearest_source->transfer(target, alignments[i], Progress(), scratch);
             relabel_small_pieces_of_input(target, options.proxy, candidate, scratch);
-            const double a = label_agreement(target, candidate, skel.triangle_labels);
+            const double a = label_agreement(areas, candidate, skel.triangle_labels);
             const RealizationScore score = judge(body, candidate);
             if (guided_candidate_wins(a, best, score, best_fit, ao,
                                       options.skeleton_transfer.thickness_weight)) {
@@ -558,10 +560,10 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     rigid.share_distance = rigid_score.share_distance;
     rigid.thickness_distance = rigid_score.thickness_distance;
     if (skel.ok)
-        skel.agreement = label_agreement(target, rigid.triangle_labels, skel.triangle_labels);
+        skel.agreement = label_agreement(areas, rigid.triangle_labels, skel.triangle_labels);
     nlohmann::json rigid_agreements = nlohmann::json::object();  // for the record
     for (const auto& [name, labels] : realizations)
-        rigid_agreements[name] = label_agreement(target, rigid.triangle_labels, labels);
+        rigid_agreements[name] = label_agreement(areas, rigid.triangle_labels, labels);
     AutoChoice choice =
         choose_auto(rigid, skel, ao, options.skeleton_transfer.thickness_weight);
     if (choice.method == "nearest" && guided > 0)
