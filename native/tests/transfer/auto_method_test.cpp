@@ -3,6 +3,7 @@
 #include "segtransfer/eval/metrics.h"
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/transfer/auto_method.h"
+#include "segtransfer/transfer/layout.h"
 #include "segtransfer/transfer/pipeline.h"
 #include "segtransfer/transfer/skeleton_method.h"
 #include "segtransfer/transfer/thickness.h"
@@ -698,6 +699,73 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndTheTemperatureIsChecked)
             ADD_FAILURE() << "accepted " << bad;
         } catch (const InputError& e) {
             EXPECT_NE(std::string(e.what()).find("vote_temperature"), std::string::npos);
+        }
+    }
+}
+
+TEST(SkeletonSecondOpinion, TheLayoutDistanceCountsInTheChoiceAndInTheVote) {
+    // nearer part areas (0.10 against 0.15) but a layout unlike the source's (0.6 against 0)
+    std::vector<RealizationScore> scores = {{true, 0.10, 0.0}, {true, 0.15, 0.0}};
+    scores[0].layout_distance = 0.6;
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.0, 0.0, 0.0), 0);
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.0, 0.0, 0.5), 1);  // 0.40 against 0.15
+    EXPECT_NEAR(realization_objective(scores[0], 1.0, 0.0, 0.0, 0.5), 0.40, 1e-12);
+    const std::vector<Voter> voters = realization_voters(scores, 1, 1.0, 0.0, 0.0, 0.5, 0.5);
+    ASSERT_EQ(voters.size(), 2u);
+    EXPECT_NEAR(voters[1].weight, std::exp(-0.25 / 0.5), 1e-12);
+    EXPECT_DOUBLE_EQ(SkeletonTransferOptions{}.layout_weight, 0.0);
+    scores[0].layout_distance = -1.0;  // not measured: adds nothing
+    EXPECT_EQ(choose_realization(scores, 1.0, 0.0, 0.0, 0.5), 0);
+}
+
+TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) {
+    // On a posed figure: the record's layout distance of every realization is that of its
+    // labels against the source's; with a large weight the one of the least is kept; off, none
+    // is measured.
+    const PosedPair pair = posed_pair();
+    auto run = [&](double weight) {
+        TransferOptions o;
+        o.method = "auto";
+        o.skeleton_transfer.draws = 2;
+        o.skeleton_transfer.layout_weight = weight;
+        return transfer_posed(pair, o);
+    };
+    const TargetResult result = run(100.0);
+    ASSERT_TRUE(result.ok);
+    const auto& d = result.report.data().at("skeleton_second_opinion");
+    const std::vector<std::string> names = d.at("realizations");
+    const auto source_tri = triangle_labels_from_polygons(pair.source, pair.source_shape.labels.ids);
+    const LayoutProfile source = part_layout(pair.source, build_mesh_edges(pair.source), source_tri);
+    const AreaShares shares = part_area_shares(pair.source, source_tri);
+    const MeshEdges edges = build_mesh_edges(pair.posed);
+    double least = 1e9;
+    std::string least_name;
+    ASSERT_EQ(names.size(), 4u);
+    for (size_t i = 0; i < names.size(); ++i) {
+        const auto& labels = result.alternatives.at("skeleton realization: " + names[i]);
+        const double expected = layout_distance(
+            source, shares, part_layout(pair.posed, edges, triangle_labels_from_polygons(pair.posed, labels)));
+        EXPECT_NEAR(d.at("layout_distance")[i].get<double>(), expected, 1e-9) << names[i];
+        EXPECT_GE(expected, 0.0);
+        EXPECT_LE(expected, 2.0);
+        if (expected < least - 1e-12) least = expected, least_name = names[i];
+    }
+    EXPECT_EQ(d.at("chosen"), least_name);
+    // off (the default): not measured, null in the record
+    const TargetResult off = run(0.0);
+    ASSERT_TRUE(off.ok);
+    for (const auto& v : off.report.data().at("skeleton_second_opinion").at("layout_distance"))
+        EXPECT_TRUE(v.is_null());
+    // invalid weights are input errors that name the option
+    for (double bad : {-0.5, std::numeric_limits<double>::infinity()}) {
+        TransferOptions o;
+        o.skeleton_transfer.layout_weight = bad;
+        Report report;
+        try {
+            PreparedSource(pair.source, pair.source_shape.labels, o, report);
+            ADD_FAILURE() << "accepted " << bad;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find("layout_weight"), std::string::npos);
         }
     }
 }

@@ -38,20 +38,22 @@ double share_distance(const AreaShares& a, const AreaShares& b) {
 }
 
 double realization_objective(const RealizationScore& score, double thickness_weight,
-                             double matched_weight, double consensus_weight) {
+                             double matched_weight, double consensus_weight, double layout_weight) {
     return judged_distance(score.share_distance, score.thickness_distance, thickness_weight) -
            matched_weight * std::max(0.0, score.matched_share) +
-           (score.consensus >= 0.0 ? consensus_weight * (1.0 - score.consensus) : 0.0);
+           (score.consensus >= 0.0 ? consensus_weight * (1.0 - score.consensus) : 0.0) +
+           layout_weight * std::max(0.0, score.layout_distance);
 }
 
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
-                       double matched_weight, double consensus_weight) {
+                       double matched_weight, double consensus_weight, double layout_weight) {
     int k = -1;
     double best = 0;
     for (size_t i = 0; i < scores.size(); ++i) {
         if (!scores[i].ok) continue;
         const double s =
-            realization_objective(scores[i], thickness_weight, matched_weight, consensus_weight);
+            realization_objective(scores[i], thickness_weight, matched_weight, consensus_weight,
+                                  layout_weight);
         if (k < 0 || s < best) k = static_cast<int>(i), best = s;
     }
     return k;
@@ -59,18 +61,20 @@ int choose_realization(const std::vector<RealizationScore>& scores, double thick
 
 std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
                                       double thickness_weight, double matched_weight,
-                                      double consensus_weight, double temperature) {
+                                      double consensus_weight, double temperature,
+                                      double layout_weight) {
     std::vector<Voter> voters;
     if (kept < 0 || kept >= static_cast<int>(scores.size())) return voters;
     voters.push_back({kept, 1.0});
     if (!(temperature > 0.0)) return voters;
-    const double base =
-        realization_objective(scores[kept], thickness_weight, matched_weight, consensus_weight);
+    const auto objective = [&](const RealizationScore& score) {
+        return realization_objective(score, thickness_weight, matched_weight, consensus_weight,
+                                     layout_weight);
+    };
+    const double base = objective(scores[kept]);
     for (size_t i = 0; i < scores.size(); ++i) {
         if (static_cast<int>(i) == kept || !scores[i].ok) continue;
-        const double d =
-            realization_objective(scores[i], thickness_weight, matched_weight, consensus_weight) -
-            base;
+        const double d = objective(scores[i]) - base;
         const double w = std::exp(-std::max(0.0, d) / temperature);
         if (w >= 1e-3) voters.push_back({static_cast<int>(i), w});
     }
@@ -262,7 +266,8 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
                                      Report& report) {
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
                    thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
-                   leaf_costs = nlohmann::json::array(), consensus = nlohmann::json::array();
+                   leaf_costs = nlohmann::json::array(), consensus = nlohmann::json::array(),
+                   layouts = nlohmann::json::array();
     for (const RealizationRecord& r : realizations) {
         consensus.push_back(r.score.ok && r.score.consensus >= 0 ? nlohmann::json(r.score.consensus)
                                                                  : nlohmann::json());
@@ -278,6 +283,9 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
         distances.push_back(r.score.ok ? nlohmann::json(r.score.share_distance) : nlohmann::json());
         thicknesses.push_back(r.score.ok ? nlohmann::json(r.score.thickness_distance)
                                          : nlohmann::json());
+        layouts.push_back(r.score.ok && r.score.layout_distance >= 0
+                              ? nlohmann::json(r.score.layout_distance)
+                              : nlohmann::json());
         names.push_back(r.name);
         if (!r.score.ok)
             report.warn("skeleton_realization_failed",
@@ -291,6 +299,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
             {"realizations", names},
             {"share_distance", distances},
             {"thickness_distance", thicknesses},
+            {"layout_distance", layouts},
             {"agreement", kept && k < static_cast<int>(pairwise.size()) ? nlohmann::json(pairwise[k])
                                                                         : nlohmann::json()},
             {"matched_share", matched},

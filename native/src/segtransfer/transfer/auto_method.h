@@ -62,6 +62,7 @@ struct RealizationScore {
     double thickness_distance = 0.0;  //!< part thicknesses against the source's (thickness.h)
     double matched_share = -1.0;      //!< share of the target's skeleton nodes its correspondence labelled directly; -1: unknown
     double consensus = -1.0;          //!< mean label agreement (area share) with the other realizations that ran; -1: unknown (no other)
+    double layout_distance = -1.0;    //!< how differently from the source's its parts lie apart along the surface (layout.h; 0 = alike); -1: not measured (skeleton_transfer.layout_weight 0), adds nothing
 };
 
 //! The distance by which results are compared with the source: part areas plus
@@ -73,14 +74,16 @@ inline double judged_distance(double share_distance, double thickness_distance,
 
 //! What the realization choice minimises for one realization (choose_realization).
 double realization_objective(const RealizationScore& score, double thickness_weight,
-                             double matched_weight, double consensus_weight);
+                             double matched_weight, double consensus_weight,
+                             double layout_weight = 0.0);
 
 //! The realization to keep: the first of the least share_distance + thickness_weight x
 //! thickness_distance - matched_weight x matched_share (an unknown share counts as 0) +
-//! consensus_weight x (1 - consensus) (an unknown consensus adds nothing) among those that
-//! ran; -1 when none did.
+//! consensus_weight x (1 - consensus) (an unknown consensus adds nothing) + layout_weight x
+//! layout_distance (an unmeasured one adds nothing) among those that ran; -1 when none did.
 int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
-                       double matched_weight = 0.0, double consensus_weight = 0.0);
+                       double matched_weight = 0.0, double consensus_weight = 0.0,
+                       double layout_weight = 0.0);
 
 //! One realization's vote (skeleton_transfer.vote_temperature): which, and its weight.
 struct Voter {
@@ -94,7 +97,8 @@ struct Voter {
 //! temperature <= 0.
 std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
                                       double thickness_weight, double matched_weight,
-                                      double consensus_weight, double temperature);
+                                      double consensus_weight, double temperature,
+                                      double layout_weight = 0.0);
 
 //! Per triangle, the label of the largest summed weight over `labelings` (-1, unlabelled,
 //! counts as a label); among tied labels the one seen first in labeling order wins (the first
@@ -134,7 +138,7 @@ struct RealizationRecord {
 
 //! The report record `skeleton_second_opinion` of the realizations: `chosen` (the name of
 //! realization k), `realizations`, per realization `share_distance`, `thickness_distance`,
-//! `matched_share`, `consensus` and `log10_leaf_cost` (null for a failed one or one without the value),
+//! `matched_share`, `consensus`, `layout_distance` and `log10_leaf_cost` (null for a failed one or one without the value),
 //! `pairwise_agreement` (as given) and `agreement` (its row k). Each failed realization also
 //! gives a warning `skeleton_realization_failed` naming it and its error.
 nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& realizations, int k,

@@ -4,6 +4,7 @@
 #include "segtransfer/core/options.h"
 #include "segtransfer/transfer/piece_counts.h"
 #include "segtransfer/transfer/proxy_path.h"
+#include "segtransfer/transfer/layout.h"
 #include "segtransfer/transfer/thickness.h"
 
 #include <tbb/parallel_for.h>
@@ -165,13 +166,14 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
 
 // A target's body (alignment_body) and the part area shares of its labels on it: the
 // plausibility of the part areas is judged on the body, the small pieces only repeat the part
-// of the body around them.
+// of the body around them. `with_layout`: also the edges the part layout is measured along.
 class TargetBody {
 public:
-    TargetBody(const Mesh& mesh, const ProxyOptions& options, Report& report)
+    TargetBody(const Mesh& mesh, const ProxyOptions& options, bool with_layout, Report& report)
         : body_(&alignment_body(mesh, options, storage_, kept_)) {
         StageTimer timer(report, "thickness");
         thickness_ = triangle_thickness(*body_);
+        if (with_layout) edges_ = build_mesh_edges(*body_);
     }
     TargetBody(const TargetBody&) = delete;
     TargetBody& operator=(const TargetBody&) = delete;
@@ -184,6 +186,10 @@ public:
     ThicknessProfile thickness(const std::vector<int>& triangle_labels) const {
         std::vector<int> storage;
         return part_thickness_profile(*body_, thickness_, on_body(triangle_labels, storage));
+    }
+    LayoutProfile layout(const std::vector<int>& triangle_labels) const {
+        std::vector<int> storage;
+        return part_layout(*body_, edges_, on_body(triangle_labels, storage));
     }
 
 private:
@@ -201,6 +207,7 @@ private:
     std::vector<int> kept_;
     const Mesh* body_;
     std::vector<double> thickness_;  // per triangle of *body_
+    MeshEdges edges_;                // of *body_, with_layout only
 };
 
 // A part for a report: its name, or its number when the labels have no names.
@@ -241,6 +248,7 @@ struct PreparedSource::Impl {
     AreaShares shares;                    // part -> share of the source's area
     std::map<int, int> piece_counts;      // part -> counted pieces (piece_counts.h), on the source
     ThicknessProfile thickness;           // part -> relative thickness (on the same body)
+    LayoutProfile layout;                 // pair of parts -> distance apart (on the same body)
     // The skeleton chain's result and its part areas' and thicknesses' distances from the
     // source's (on the target's body; measured when a body is given or the second opinion needs
     // it, else 1 and 0).
@@ -248,6 +256,7 @@ struct PreparedSource::Impl {
         std::vector<int> labels;
         double share_distance = 1.0;
         double thickness_distance = 0.0;
+        double layout_distance = -1.0;  // with the second opinion and layout_weight (layout.h)
         double least_share_distance = -1.0;  // with the second opinion: over the realizations
         // with the second opinion: every realization's labels (failed ones left out), by name
         std::vector<std::pair<std::string, std::vector<int>>> realizations;
@@ -312,7 +321,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const SkeletonTransferOptions& so = options.skeleton_transfer;
     const bool two = so.second_opinion;
     std::optional<TargetBody> own;
-    if (!body && two) body = &own.emplace(target, options.proxy, report);
+    if (!body && two) body = &own.emplace(target, options.proxy, options.skeleton_transfer.layout_weight > 0, report);
     std::optional<MeshEdges> edges;  // for the piece counts
     if (body && two && so.repair_pieces) edges = build_mesh_edges(target);
     // A realization's labels, their pieces repaired (with the second opinion; `links`: its
@@ -337,6 +346,10 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         const RealizationScore score = judge(*body, run.labels);
         run.share_distance = score.share_distance;
         run.thickness_distance = score.thickness_distance;
+        if (so.layout_weight > 0) {
+            StageTimer timer(run_report, "layout");
+            run.layout_distance = layout_distance(layout, shares, body->layout(run.labels));
+        }
     };
     if (!two) {
         const AnalysedMesh analysis = analyse_and_extract(t.working(), analysis_options(0),
@@ -415,6 +428,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         correspondences.push_back(st != d.end() && st->is_object() ? &*st : nullptr);
         scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
                           correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
+        scores.back().layout_distance = r.run.layout_distance;
     }
     // Agreement of every two realizations (null for a failed one; the kept one's row is
     // `agreement`) and each one's mean agreement with the others (skeleton_transfer.
@@ -433,7 +447,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const std::vector<double> consensus = realization_consensus(pairwise);
     for (size_t i = 0; i < n; ++i) scores[i].consensus = consensus[i];
     const int k = choose_realization(scores, so.thickness_weight, so.matched_weight,
-                                     so.consensus_weight);
+                                     so.consensus_weight, so.layout_weight);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
     report.merge(analyses[chosen.pairing.target].report);
@@ -447,7 +461,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     }
     report.data()["skeleton_second_opinion"] = second_opinion_record(records, k, pairwise, report);
     const std::vector<Voter> voters = realization_voters(
-        scores, k, so.thickness_weight, so.matched_weight, so.consensus_weight, so.vote_temperature);
+        scores, k, so.thickness_weight, so.matched_weight, so.consensus_weight, so.vote_temperature,
+        so.layout_weight);
     std::vector<int> voted;
     if (voters.size() > 1) {
         std::vector<const std::vector<int>*> labelings;
@@ -494,7 +509,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     Report& report = result.report;
     const AutoOptions& ao = options.auto_method;
     const Progress align_progress = sub_progress(progress, 0.0, 0.15);
-    const TargetBody body(target, options.proxy, report);
+    const TargetBody body(target, options.proxy, options.skeleton_transfer.layout_weight > 0,
+                          report);
     const std::vector<RigidAlignment> alignments =
         nearest_source->align_candidates(body.mesh(), align_progress, report);
     AutoCandidate rigid;
@@ -617,12 +633,15 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
-    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}, {}, {}}) {
+    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
     if (const int draws = options.skeleton_transfer.draws;
         options.skeleton_transfer.second_opinion && (draws < 2 || draws > 6))
         throw InputError("option 'skeleton_transfer.draws' must be in 2..6, got " +
                          std::to_string(draws));
+    if (const double w = options.skeleton_transfer.layout_weight; !(w >= 0.0 && std::isfinite(w)))
+        throw InputError("option 'skeleton_transfer.layout_weight' must be a number >= 0, got " +
+                         std::to_string(w));
     if (const double t = options.skeleton_transfer.vote_temperature; !(t >= 0.0 && std::isfinite(t)))
         throw InputError("option 'skeleton_transfer.vote_temperature' must be a number >= 0, got " +
                          std::to_string(t));
@@ -647,6 +666,9 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
             StageTimer thickness_timer(report, "thickness");
             impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
                                                       body_labelled ? body_labels : tri_labels);
+            if (options.skeleton_transfer.layout_weight > 0)
+                impl_->layout = part_layout(measured, build_mesh_edges(measured),
+                                            body_labelled ? body_labels : tri_labels);
         }
     }
     impl_->triangle_labels = tri_labels;

@@ -38,6 +38,7 @@ struct SkeletonTransferOptions {
     double thickness_weight = 1.0;   //!< with second_opinion, a realization is judged by its part area distance plus this x its part thickness distance (thickness.h; ln units) from the source's; 0: part areas only
     double matched_weight = 0.3;     //!< with second_opinion, a realization's judged distance (above) minus this x the share of the target's skeleton nodes its correspondence labelled directly is what the choice minimises: of two realizations whose parts measure alike, the one that matched more of the target (docs/stages/transfer.md, "Second opinion"); 0: judged distance only
     double consensus_weight = 0.5;   //!< with second_opinion, plus this x (1 - the realization's mean label agreement with the other realizations) in what the choice minimises: a realization that disagrees with the others is a lucky draw more often than a right one, even when its parts measure nearer the source's (docs/stages/transfer.md, "Consensus"); 0: not counted
+    double layout_weight = 0.0;      //!< with second_opinion, plus this x the realization's layout distance (1 - the correlation of its parts' distances apart along the surface with the source's, layout.h) in what the choice and the vote weigh: a hand whose fingers are labelled in mirrored or shifted order has the source's part areas and thicknesses but not their layout; 0: not measured (off: 0.5 did not measure better on the benchmark, docs/stages/transfer.md, "Layout")
     double vote_temperature = 0.15;  //!< with second_opinion, every realization votes on each target triangle's part with weight exp(-d / this), d = how much more its chosen-by value (above) is than the kept one's (the kept one: weight 1, and it wins ties), so realizations that measure about as well as the kept one correct its stray triangles and those far behind hardly count (docs/stages/transfer.md, "Vote"); 0: the kept realization's labels as they are
     bool repair_pieces = false;      //!< with second_opinion, each realization's parts are repaired where their pieces differ from the source's: a piece (of one part and one target skeleton link) given to a part with fewer pieces than on the source (three handles and one jaw where the source has two of each), or two pieces exchanging their parts, when that lowers the judged distance (areas + thickness_weight x thicknesses) by pieces.min_gain (piece_counts.h); off: it lifts Plier but costs Hand, Human, Chair and Cup (docs/stages/transfer.md, "Piece repair")
     PieceRepairOptions pieces;       //!< the piece repair's options
@@ -59,7 +60,7 @@ struct SkeletonTransferOptions {
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_opinion, draws,
                                                 cross_realizations, thickness_weight,
-                                                matched_weight, consensus_weight,
+                                                matched_weight, consensus_weight, layout_weight,
                                                 vote_temperature, repair_pieces, pieces,
                                                 smoothing_rounds,
                                                 refine_boundaries, use_snakes, volumetric_ratio,
