@@ -66,6 +66,34 @@ TargetResult transfer_posed(const PosedPair& pair, const TransferOptions& o) {
     return results[0];
 }
 
+// The posed pair transferred by `method` with two draws and `set` applied to the options.
+template <class Set>
+TargetResult transfer_two_draws(const PosedPair& pair, const std::string& method, Set&& set) {
+    TransferOptions o;
+    o.method = method;
+    o.skeleton_transfer.draws = 2;
+    set(o);
+    return transfer_posed(pair, o);
+}
+
+// Preparing the source with `set(options, value)` for each bad value is an input error that
+// names the option.
+template <class Set>
+void expect_refused(const PosedPair& pair, const std::vector<double>& bad, const std::string& name,
+                    Set&& set) {
+    for (double value : bad) {
+        TransferOptions o;
+        set(o, value);
+        Report report;
+        try {
+            PreparedSource(pair.source, pair.source_shape.labels, o, report);
+            ADD_FAILURE() << name << " accepted " << value;
+        } catch (const InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(name), std::string::npos);
+        }
+    }
+}
+
 }  // namespace
 
 TEST(AutoMethod, AreaSharesAreAreaWeightedAndSparseLabelsAreFine) {
@@ -644,11 +672,9 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndTheTemperatureIsChecked)
     // realizations the report lists; auto's gates read the kept realization's part areas.
     const PosedPair pair = posed_pair();
     auto run = [&](double temperature) {
-        TransferOptions o;
-        o.method = "skeleton";
-        o.skeleton_transfer.draws = 2;
-        o.skeleton_transfer.vote_temperature = temperature;
-        return transfer_posed(pair, o);
+        return transfer_two_draws(pair, "skeleton", [&](TransferOptions& o) {
+            o.skeleton_transfer.vote_temperature = temperature;
+        });
     };
     const TargetResult off = run(0.0), hot = run(1e6);
     ASSERT_TRUE(off.ok && hot.ok);
@@ -689,18 +715,8 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndTheTemperatureIsChecked)
                      kept_share);
     EXPECT_NE(share_distance(part_area_shares(pair.posed, posed_tri(hot.labels)), source_shares),
               kept_share);
-    // invalid temperatures are input errors that name the option
-    for (double bad : {-0.1, std::numeric_limits<double>::infinity()}) {
-        TransferOptions o;
-        o.skeleton_transfer.vote_temperature = bad;
-        Report report;
-        try {
-            PreparedSource(pair.source, pair.source_shape.labels, o, report);
-            ADD_FAILURE() << "accepted " << bad;
-        } catch (const InputError& e) {
-            EXPECT_NE(std::string(e.what()).find("vote_temperature"), std::string::npos);
-        }
-    }
+    expect_refused(pair, {-0.1, std::numeric_limits<double>::infinity()}, "vote_temperature",
+                   [](TransferOptions& o, double v) { o.skeleton_transfer.vote_temperature = v; });
 }
 
 TEST(SkeletonSecondOpinion, TheLayoutDistanceCountsInTheChoiceAndInTheVote) {
@@ -724,11 +740,9 @@ TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) 
     // is measured.
     const PosedPair pair = posed_pair();
     auto run = [&](double weight) {
-        TransferOptions o;
-        o.method = "auto";
-        o.skeleton_transfer.draws = 2;
-        o.skeleton_transfer.layout_weight = weight;
-        return transfer_posed(pair, o);
+        return transfer_two_draws(pair, "auto", [&](TransferOptions& o) {
+            o.skeleton_transfer.layout_weight = weight;
+        });
     };
     const TargetResult result = run(100.0);
     ASSERT_TRUE(result.ok);
@@ -756,18 +770,8 @@ TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) 
     ASSERT_TRUE(off.ok);
     for (const auto& v : off.report.data().at("skeleton_second_opinion").at("layout_distance"))
         EXPECT_TRUE(v.is_null());
-    // invalid weights are input errors that name the option
-    for (double bad : {-0.5, std::numeric_limits<double>::infinity()}) {
-        TransferOptions o;
-        o.skeleton_transfer.layout_weight = bad;
-        Report report;
-        try {
-            PreparedSource(pair.source, pair.source_shape.labels, o, report);
-            ADD_FAILURE() << "accepted " << bad;
-        } catch (const InputError& e) {
-            EXPECT_NE(std::string(e.what()).find("layout_weight"), std::string::npos);
-        }
-    }
+    expect_refused(pair, {-0.5, std::numeric_limits<double>::infinity()}, "layout_weight",
+                   [](TransferOptions& o, double v) { o.skeleton_transfer.layout_weight = v; });
 }
 
 TEST(SkeletonSecondOpinion, TheMatchedShareTellsApartRealizationsWhosePartsMeasureAlike) {
