@@ -774,6 +774,35 @@ TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) 
                    [](TransferOptions& o, double v) { o.skeleton_transfer.layout_weight = v; });
 }
 
+TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
+    // With the vote, auto's rules read the largest matched share among the voting realizations
+    // (auto.matched_by_voters); the kept one's is recorded beside it. Off: the kept one's.
+    const PosedPair pair = posed_pair();
+    for (const bool by_voters : {true, false}) {
+        const TargetResult r = transfer_two_draws(pair, "auto", [&](TransferOptions& o) {
+            o.skeleton_transfer.vote_temperature = 1e6;  // every realization votes
+            o.auto_method.matched_by_voters = by_voters;
+        });
+        ASSERT_TRUE(r.ok);
+        const auto& so = r.report.data().at("skeleton_second_opinion");
+        const std::vector<std::string> names = so.at("realizations");
+        double kept = -1, best = -1;
+        for (const auto& v : so.at("voters")) {
+            const size_t i = std::find(names.begin(), names.end(), v.at("realization")) - names.begin();
+            ASSERT_LT(i, names.size());
+            const double m = so.at("matched_share")[i].get<double>();
+            best = std::max(best, m);
+            if (v.at("realization") == so.at("chosen")) kept = m;
+        }
+        ASSERT_GE(kept, 0.0);
+        EXPECT_GT(best, kept + 0.01);  // 0.79 against 0.75 here: the two readings differ
+        const auto& skel = r.report.data().at("auto").at("skeleton");
+        EXPECT_NEAR(skel.at("kept_matched_share").get<double>(), kept, 1e-12);
+        EXPECT_NEAR(skel.at("matched_share").get<double>(), by_voters ? best : kept, 1e-12);
+    }
+    EXPECT_TRUE(AutoOptions{}.matched_by_voters);
+}
+
 TEST(SkeletonSecondOpinion, TheMatchedShareTellsApartRealizationsWhosePartsMeasureAlike) {
     // judged distances 0.30 and 0.32; the second matched 90 % of the target's nodes, the first 40 %
     const std::vector<RealizationScore> scores = {{true, 0.20, 0.10, 0.4}, {true, 0.22, 0.10, 0.9}};

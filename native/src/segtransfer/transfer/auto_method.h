@@ -31,6 +31,7 @@ struct AutoOptions {
     bool compare_below_matched = true;  //!< a skeleton result below min_matched_share is still kept, on a loose rigid fit with plausible part areas, when its part thicknesses are nearer the source's than the rigid result's by at least min_thickness_gain and its part areas + thickness_weight x thicknesses are no farther (false: refused outright)
     double min_thickness_gain = 0.03;  //!< see compare_below_matched and compare_when_tight (ln units, thickness.h)
     bool fallback_needs_nearer_parts = true;  //!< the per-part fallback (max_part_ratio) is kept only when it brings the result's part areas + thickness_weight x part thicknesses nearer the source's; otherwise the skeleton result stays whole
+    bool matched_by_voters = true;     //!< with the skeleton chain's realizations voting (skeleton_transfer.vote_temperature), the matched share the rules read is the largest among the voters' (the vote's labels are theirs: the chain explained the target when one of them did; docs/stages/auto.md); false: the kept realization's
     bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (matched share and part areas as above) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
@@ -38,7 +39,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_
                                                 min_agreement_gain, disagreement_override,
                                                 max_part_ratio, compare_below_matched,
                                                 min_thickness_gain, guide_needs_nearer_parts,
-                                                compare_when_tight, fallback_needs_nearer_parts)
+                                                compare_when_tight, fallback_needs_nearer_parts,
+                                                matched_by_voters)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).

@@ -258,6 +258,7 @@ struct PreparedSource::Impl {
         double thickness_distance = 0.0;
         double layout_distance = -1.0;  // with the second opinion and layout_weight (layout.h)
         double least_share_distance = -1.0;  // with the second opinion: over the realizations
+        double voters_matched_share = -1.0;  // with the vote: the largest of the voters' matched shares
         // with the second opinion: every realization's labels (failed ones left out), by name
         std::vector<std::pair<std::string, std::vector<int>>> realizations;
     };
@@ -464,6 +465,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         scores, k, so.thickness_weight, so.matched_weight, so.consensus_weight, so.vote_temperature,
         so.layout_weight);
     std::vector<int> voted;
+    double voters_matched = -1.0;
     if (voters.size() > 1) {
         std::vector<const std::vector<int>*> labelings;
         std::vector<double> weights;
@@ -475,11 +477,14 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
                 {{"realization", runs[v.realization].pairing.name}, {"weight", v.weight}});
         }
         voted = vote_labels(labelings, weights);
+        for (const Voter& v : voters)
+            voters_matched = std::max(voters_matched, scores[v.realization].matched_share);
         nlohmann::json& record = report.data()["skeleton_second_opinion"];
         record["voters"] = record_voters;
         record["vote_agreement_with_chosen"] = label_agreement(areas, voted, runs[k].run.labels);
     }
     SkeletonRun out = std::move(runs[k].run);
+    out.voters_matched_share = voters_matched;
     for (size_t i = 0; i < runs.size(); ++i) {
         if (runs[i].error) continue;
         const bool kept = static_cast<int>(i) == k;
@@ -519,6 +524,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     rigid.ok = true;
     rigid.chamfer = alignments.front().chamfer;
     AutoCandidate skel;
+    double kept_matched = -1.0;  // the kept realization's matched share
     std::vector<std::pair<std::string, std::vector<int>>> realizations;
     try {
         SkeletonRun run = skeleton(target, &body, sub_progress(progress, 0.15, 1.0), report);
@@ -531,7 +537,11 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         for (const auto& [name, labels] : realizations)
             result.alternatives["skeleton realization: " + name] =
                 polygon_labels_from_triangles(target, labels);
-        skel.matched_share = std::max(0.0, matched_share_of(report.data()["skeleton_transfer"]));
+        skel.matched_share = kept_matched =
+            std::max(0.0, matched_share_of(report.data()["skeleton_transfer"]));
+        // the rules read the best-explained voter's share (auto.matched_by_voters)
+        if (options.auto_method.matched_by_voters)
+            skel.matched_share = std::max(skel.matched_share, run.voters_matched_share);
     } catch (const std::exception&) {
         skel.error = error_text(std::current_exception());  // rethrows a cancellation
     }
@@ -592,6 +602,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     nlohmann::json skeleton_json = {{"ok", skel.ok}};
     if (skel.ok) {
         skeleton_json["matched_share"] = skel.matched_share;
+        skeleton_json["kept_matched_share"] = kept_matched;
         skeleton_json["share_distance"] = skel.share_distance;
         skeleton_json["thickness_distance"] = skel.thickness_distance;
         if (skel.least_share_distance >= 0)
