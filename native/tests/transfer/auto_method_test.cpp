@@ -748,8 +748,10 @@ TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) 
     ASSERT_TRUE(result.ok);
     const auto& d = result.report.data().at("skeleton_second_opinion");
     const std::vector<std::string> names = d.at("realizations");
-    const auto source_tri = triangle_labels_from_polygons(pair.source, pair.source_shape.labels.ids);
-    const LayoutProfile source = part_layout(pair.source, build_mesh_edges(pair.source), source_tri);
+    const auto source_tri =
+        triangle_labels_from_polygons(pair.source, pair.source_shape.labels.ids);
+    const LayoutProfile source =
+        part_layout(pair.source, build_mesh_edges(pair.source), source_tri);
     const AreaShares shares = part_area_shares(pair.source, source_tri);
     const MeshEdges edges = build_mesh_edges(pair.posed);
     double least = 1e9;
@@ -757,8 +759,9 @@ TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) 
     ASSERT_EQ(names.size(), 4u);
     for (size_t i = 0; i < names.size(); ++i) {
         const auto& labels = result.alternatives.at("skeleton realization: " + names[i]);
-        const double expected = layout_distance(
-            source, shares, part_layout(pair.posed, edges, triangle_labels_from_polygons(pair.posed, labels)));
+        const auto target_tri = triangle_labels_from_polygons(pair.posed, labels);
+        const double expected =
+            layout_distance(source, shares, part_layout(pair.posed, edges, target_tri));
         EXPECT_NEAR(d.at("layout_distance")[i].get<double>(), expected, 1e-9) << names[i];
         EXPECT_GE(expected, 0.0);
         EXPECT_LE(expected, 2.0);
@@ -788,7 +791,8 @@ TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
         const std::vector<std::string> names = so.at("realizations");
         double kept = -1, best = -1;
         for (const auto& v : so.at("voters")) {
-            const size_t i = std::find(names.begin(), names.end(), v.at("realization")) - names.begin();
+            const size_t i =
+                std::find(names.begin(), names.end(), v.at("realization")) - names.begin();
             ASSERT_LT(i, names.size());
             const double m = so.at("matched_share")[i].get<double>();
             best = std::max(best, m);

@@ -40,7 +40,8 @@ TEST(Layout, PartsFartherApartAlongTheSurfaceMeasureFartherWhateverTheSizeAndPos
     EXPECT_LT(profile.at({0, 2}), profile.at({0, 3}));
     EXPECT_NEAR(profile.at({0, 1}), profile.at({2, 3}), 0.02);  // the rod is symmetric
     // in units of the surface's size: three times larger and turned, the same profile
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.7, Vec3(1, 2, 0).normalized()).toRotationMatrix();
+    const Eigen::Matrix3d turn =
+        Eigen::AngleAxisd(0.7, Vec3(1, 2, 0).normalized()).toRotationMatrix();
     const Mesh moved = test::transformed(rod, turn, Vec3(5, -1, 2), 3.0);
     const LayoutProfile same = part_layout(moved, build_mesh_edges(moved), labels);
     for (const auto& [pair, value] : profile) EXPECT_NEAR(same.at(pair), value, 1e-9);
@@ -79,7 +80,8 @@ TEST(Layout, TooFewPairsOrUnreachablePartsAreLeftOut) {
     EXPECT_EQ(target.size(), 3u);
     EXPECT_GE(layout_distance(source, equal_shares(4), target), 0.0);
     // a separate piece of its own part: no path to the others, no pair
-    Mesh two_pieces = test::joined(rod, test::transformed(rod, Eigen::Matrix3d::Identity(), Vec3(3, 0, 0), 1.0));
+    const Mesh two_pieces = test::joined(
+        rod, test::transformed(rod, Eigen::Matrix3d::Identity(), Vec3(3, 0, 0), 1.0));
     std::vector<int> labels = bands(rod, 3);
     labels.resize(two_pieces.triangle_count(), 3);
     const LayoutProfile apart = part_layout(two_pieces, build_mesh_edges(two_pieces), labels);

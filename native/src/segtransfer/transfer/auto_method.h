@@ -140,7 +140,8 @@ struct RealizationRecord {
 
 //! The report record `skeleton_second_opinion` of the realizations: `chosen` (the name of
 //! realization k), `realizations`, per realization `share_distance`, `thickness_distance`,
-//! `matched_share`, `consensus`, `layout_distance` and `log10_leaf_cost` (null for a failed one or one without the value),
+//! `matched_share`, `consensus`, `layout_distance` and `log10_leaf_cost` (null for a failed one
+//! or one without the value),
 //! `pairwise_agreement` (as given) and `agreement` (its row k). Each failed realization also
 //! gives a warning `skeleton_realization_failed` naming it and its error.
 nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& realizations, int k,

@@ -4,7 +4,9 @@
 //! how far apart they are along mesh edges, in units of the surface's size. Part areas and
 //! thicknesses cannot tell a hand's index finger from its little finger when the two are
 //! swapped with the ring and middle fingers (a mirrored order); the distances from the thumb can.
-//! The measure does not change with the pose (distances along the surface) or the scale.
+//! The measure does not change with the pose (distances along the surface) or the scale. The
+//! realization choice weighs it with skeleton_transfer.layout_weight (off by default: it did not
+//! measure better on the benchmark, docs/stages/transfer.md, "Layout").
 
 #include "segtransfer/core/mesh.h"
 #include "segtransfer/eval/metrics.h"

@@ -2,9 +2,9 @@
 
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/options.h"
+#include "segtransfer/transfer/layout.h"
 #include "segtransfer/transfer/piece_counts.h"
 #include "segtransfer/transfer/proxy_path.h"
-#include "segtransfer/transfer/layout.h"
 #include "segtransfer/transfer/thickness.h"
 
 #include <tbb/parallel_for.h>
@@ -258,7 +258,7 @@ struct PreparedSource::Impl {
         double thickness_distance = 0.0;
         double layout_distance = -1.0;  // with the second opinion and layout_weight (layout.h)
         double least_share_distance = -1.0;  // with the second opinion: over the realizations
-        double voters_matched_share = -1.0;  // with the vote: the largest of the voters' matched shares
+        double voters_matched_share = -1.0;  // with the vote: the voters' largest matched share
         // with the second opinion: every realization's labels (failed ones left out), by name
         std::vector<std::pair<std::string, std::vector<int>>> realizations;
     };
@@ -322,7 +322,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const SkeletonTransferOptions& so = options.skeleton_transfer;
     const bool two = so.second_opinion;
     std::optional<TargetBody> own;
-    if (!body && two) body = &own.emplace(target, options.proxy, options.skeleton_transfer.layout_weight > 0, report);
+    if (!body && two)
+        body = &own.emplace(target, options.proxy, so.layout_weight > 0, report);
     std::optional<MeshEdges> edges;  // for the piece counts
     if (body && two && so.repair_pieces) edges = build_mesh_edges(target);
     // A realization's labels, their pieces repaired (with the second opinion; `links`: its
