@@ -1,4 +1,8 @@
+#include "fixtures/defects.h"
+#include "fixtures/shapes.h"
+
 #include "segtransfer/mesh/intake.h"
+#include "segtransfer/proxy/proxy.h"
 #include "segtransfer/transfer/auto_method.h"
 #include "segtransfer/transfer/piece_counts.h"
 
@@ -151,4 +155,33 @@ TEST(PieceCounts, TrianglesTakeTheLinkOfMostOfTheirVerticesAndJunctionsNone) {
     EXPECT_EQ(links[0], -1);
     // Triangle {0, 3, 1}: node 0, junction, node 0 -> node 0's link 0.
     EXPECT_EQ(links[1], 0);
+}
+
+TEST(PieceCounts, SplitSeamsCutPiecesApartUnlessTheMeshIsWelded) {
+    // An exported mesh's seams (duplicated vertices) cut a part's surface into pieces that are
+    // one; the pipeline counts pieces on the welded input (proxy.h welded_mesh), which counts
+    // as the clean mesh does.
+    fixtures::ShapeParams p;
+    p.target_faces = 3000;
+    const fixtures::Shape shape = fixtures::make_shape(p);
+    const Mesh clean = fixtures::to_mesh(shape);
+    const std::vector<int> labels = triangle_labels_from_polygons(clean, shape.labels.ids);
+    const fixtures::DefectiveMesh d =
+        fixtures::make_defective(clean, labels, fixtures::DefectKind::Seams);
+    IntakeOptions intake;
+    intake.allow_non_manifold = true;  // where a seam crosses itself, a vertex has two fans
+    Report report;
+    const Mesh seamed = intake_polygons(d.soup, intake, report);
+    ASSERT_EQ(seamed.triangle_count(), clean.triangle_count());
+    ASSERT_GT(seamed.vertex_count(), clean.vertex_count());  // the seams' duplicates
+    const std::vector<int> seamed_labels = triangle_labels_from_polygons(seamed, d.labels);
+    const auto counts = [](const Mesh& m, const std::vector<int>& l) {
+        return part_piece_counts(m, build_mesh_edges(m), l, 0.01);
+    };
+    const std::map<int, int> truth = counts(clean, labels);
+    EXPECT_NE(counts(seamed, seamed_labels), truth);  // the seams split some part
+    const Mesh welded = welded_mesh(seamed, ProxyOptions{});
+    EXPECT_EQ(welded.triangle_count(), seamed.triangle_count());
+    EXPECT_EQ(welded.vertex_count(), clean.vertex_count());
+    EXPECT_EQ(counts(welded, seamed_labels), truth);
 }

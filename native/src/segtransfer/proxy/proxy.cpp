@@ -760,4 +760,14 @@ std::vector<int> input_labels_from_proxy(const Proxy& proxy, const Mesh& input,
     return out;
 }
 
+Mesh welded_mesh(const Mesh& input, const ProxyOptions& options) {
+    Mesh out;
+    const std::vector<int> map =
+        weld_vertices(input, options.weld_tolerance * bounding_box_diagonal(input), out.positions);
+    out.triangles = input.triangles;
+    for (auto& f : out.triangles)
+        for (int& v : f) v = map[v];
+    return out;
+}
+
 }  // namespace segtransfer

@@ -80,6 +80,11 @@ struct Proxy {
 Proxy make_proxy(const Mesh& input, const ProxyOptions& options, const Progress& progress,
                  Report& report);
 
+//! `input` with the vertices that options.weld_tolerance makes one merged, its triangles as they
+//! are and in their order (a degenerate one included): the connectivity of a mesh whose seams
+//! were split on export, for what counts connected regions per triangle (the piece repair).
+Mesh welded_mesh(const Mesh& input, const ProxyOptions& options);
+
 //! The pieces of the input after welding and which of them are small, without deciding or
 //! building anything (`used` false, path "input"). For methods that label the input itself and
 //! only need relabel_small_pieces(). Throws InputError for bad options or no triangles.

@@ -324,8 +324,13 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     std::optional<TargetBody> own;
     if (!body && two)
         body = &own.emplace(target, options.proxy, so.layout_weight > 0, report);
-    std::optional<MeshEdges> edges;  // for the piece counts
-    if (body && two && so.repair_pieces) edges = build_mesh_edges(target);
+    // For the piece counts: the target welded (split seams would cut pieces apart) and its edges.
+    Mesh welded;
+    std::optional<MeshEdges> edges;
+    if (body && two && so.repair_pieces) {
+        welded = welded_mesh(target, options.proxy);
+        edges = build_mesh_edges(welded);
+    }
     // A realization's labels, their pieces repaired (with the second opinion; `links`: its
     // target analysis' triangle_links), judged.
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
@@ -333,7 +338,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         if (edges) {
             StageTimer timer(run_report, "piece_repair");
             const std::vector<PieceMove> moves =
-                repair_piece_counts(target, *edges, run.labels, links, piece_counts, shares,
+                repair_piece_counts(welded, *edges, run.labels, links, piece_counts, shares,
                                     judged(*body), so.pieces);
             nlohmann::json record = nlohmann::json::array();
             for (const PieceMove& m : moves)
@@ -685,9 +690,11 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     }
     impl_->triangle_labels = tri_labels;
     if (options.method != "nearest") {
-        if (options.skeleton_transfer.repair_pieces)
-            impl_->piece_counts = part_piece_counts(source, build_mesh_edges(source), tri_labels,
+        if (options.skeleton_transfer.repair_pieces) {
+            const Mesh welded = welded_mesh(source, options.proxy);  // split seams joined
+            impl_->piece_counts = part_piece_counts(welded, build_mesh_edges(welded), tri_labels,
                                                     options.skeleton_transfer.pieces.min_share);
+        }
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
