@@ -589,13 +589,13 @@ TEST(SkeletonSecondOpinion, WithPieceRepairTheReportListsEveryChangeAndItsGain) 
 TEST(SkeletonSecondOpinion, TheThicknessWeightDecidesBetweenAreasAndThicknesses) {
     const std::vector<RealizationScore> scores = {
         {true, 0.10, 0.50}, {true, 0.20, 0.10}, {false, 0.0, 0.0}, {true, 0.10, 0.50}};
-    EXPECT_EQ(choose_realization(scores, 0.0), 0);  // areas only; the first of equals
-    EXPECT_EQ(choose_realization(scores, 1.0), 1);  // 0.30 against 0.60
-    EXPECT_EQ(choose_realization(scores, 0.2), 0);  // 0.20 against 0.22
-    EXPECT_EQ(choose_realization({{true, 0.3, 0.0}, {true, 0.3, 0.1}}, 0.0), 0);
-    EXPECT_EQ(choose_realization({{false, 0.0, 0.0}, {true, 0.9, 0.9}}, 1.0), 1);  // failed ones never
-    EXPECT_EQ(choose_realization({{false, 0.0, 0.0}}, 1.0), -1);
-    EXPECT_EQ(choose_realization({}, 1.0), -1);
+    EXPECT_EQ(choose_realization(scores, {0.0}), 0);  // areas only; the first of equals
+    EXPECT_EQ(choose_realization(scores, {1.0}), 1);  // 0.30 against 0.60
+    EXPECT_EQ(choose_realization(scores, {0.2}), 0);  // 0.20 against 0.22
+    EXPECT_EQ(choose_realization({{true, 0.3, 0.0}, {true, 0.3, 0.1}}, {0.0}), 0);
+    EXPECT_EQ(choose_realization({{false, 0.0, 0.0}, {true, 0.9, 0.9}}, {1.0}), 1);  // failed ones never
+    EXPECT_EQ(choose_realization({{false, 0.0, 0.0}}, {1.0}), -1);
+    EXPECT_EQ(choose_realization({}, {1.0}), -1);
 }
 
 TEST(SkeletonSecondOpinion, TheConsensusKeepsALoneDrawFromWinningByAHair) {
@@ -620,14 +620,14 @@ TEST(SkeletonSecondOpinion, TheConsensusKeepsALoneDrawFromWinningByAHair) {
                                             {true, 0.20, 0.085, 0.0},
                                             {false, 0.0, 0.0, 0.0}};
     for (size_t i = 0; i < scores.size(); ++i) scores[i].consensus = consensus[i];
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.3, 0.0), 3);  // without it the lone one wins
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.3, 0.5), 1);  // 0.287 + 0.045 against 0.285 + 0.15
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.3, 0.0}), 3);  // without it the lone one wins
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.3, 0.5}), 1);  // 0.287 + 0.045 against 0.285 + 0.15
     // far nearer the source, the lone one still wins
     scores[3].share_distance = 0.05;
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.3, 0.5), 3);
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.3, 0.5}), 3);
     // an unknown consensus adds nothing
-    EXPECT_EQ(choose_realization({{true, 0.30, 0.0, 0.0, -1.0}, {true, 0.30, 0.0, 0.0, 0.9}}, 1.0, 0.3,
-                                 0.5),
+    EXPECT_EQ(choose_realization({{true, 0.30, 0.0, 0.0, -1.0}, {true, 0.30, 0.0, 0.0, 0.9}},
+                                 {1.0, 0.3, 0.5}),
               0);
 }
 
@@ -636,7 +636,7 @@ TEST(SkeletonSecondOpinion, RealizationsVoteWithWeightsThatFallWithHowFarBehindT
     // 0.30, failed, 0.10 + 1.0 (too far behind to count at 0.1)
     const std::vector<RealizationScore> scores = {
         {true, 0.10, 0.0}, {true, 0.12, 0.0}, {true, 0.30, 0.0}, {false, 0.0, 0.0}, {true, 1.10, 0.0}};
-    const std::vector<Voter> voters = realization_voters(scores, 0, 1.0, 0.0, 0.0, 0.1);
+    const std::vector<Voter> voters = realization_voters(scores, 0, {1.0, 0.0, 0.0}, 0.1);
     ASSERT_EQ(voters.size(), 3u);
     EXPECT_EQ(voters[0].realization, 0);
     EXPECT_DOUBLE_EQ(voters[0].weight, 1.0);
@@ -645,13 +645,13 @@ TEST(SkeletonSecondOpinion, RealizationsVoteWithWeightsThatFallWithHowFarBehindT
     EXPECT_EQ(voters[2].realization, 2);
     EXPECT_NEAR(voters[2].weight, std::exp(-2.0), 1e-12);
     // the kept one need not be the first; one that measures better than the kept weighs 1
-    const std::vector<Voter> from_second = realization_voters(scores, 1, 1.0, 0.0, 0.0, 0.1);
+    const std::vector<Voter> from_second = realization_voters(scores, 1, {1.0, 0.0, 0.0}, 0.1);
     ASSERT_EQ(from_second.size(), 3u);
     EXPECT_EQ(from_second[0].realization, 1);
     EXPECT_DOUBLE_EQ(from_second[1].weight, 1.0);
     // temperature 0: only the kept one; no kept one: no voter
-    EXPECT_EQ(realization_voters(scores, 0, 1.0, 0.0, 0.0, 0.0).size(), 1u);
-    EXPECT_TRUE(realization_voters(scores, -1, 1.0, 0.0, 0.0, 0.1).empty());
+    EXPECT_EQ(realization_voters(scores, 0, {1.0, 0.0, 0.0}, 0.0).size(), 1u);
+    EXPECT_TRUE(realization_voters(scores, -1, {1.0, 0.0, 0.0}, 0.1).empty());
     // The vote per triangle: two that agree outweigh the kept one only together.
     const std::vector<int> kept = {0, 0, 1, 2, -1}, a = {1, 0, 2, 2, 3}, b = {1, 0, 2, 1, 3};
     EXPECT_EQ(vote_labels({&kept, &a, &b}, {1.0, 0.6, 0.6}), (std::vector<int>{1, 0, 2, 2, 3}));
@@ -723,15 +723,15 @@ TEST(SkeletonSecondOpinion, TheLayoutDistanceCountsInTheChoiceAndInTheVote) {
     // nearer part areas (0.10 against 0.15) but a layout unlike the source's (0.6 against 0)
     std::vector<RealizationScore> scores = {{true, 0.10, 0.0}, {true, 0.15, 0.0}};
     scores[0].layout_distance = 0.6;
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.0, 0.0, 0.0), 0);
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.0, 0.0, 0.5), 1);  // 0.40 against 0.15
-    EXPECT_NEAR(realization_objective(scores[0], 1.0, 0.0, 0.0, 0.5), 0.40, 1e-12);
-    const std::vector<Voter> voters = realization_voters(scores, 1, 1.0, 0.0, 0.0, 0.5, 0.5);
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.0, 0.0, 0.0}), 0);
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.0, 0.0, 0.5}), 1);  // 0.40 against 0.15
+    EXPECT_NEAR(realization_objective(scores[0], {1.0, 0.0, 0.0, 0.5}), 0.40, 1e-12);
+    const std::vector<Voter> voters = realization_voters(scores, 1, {1.0, 0.0, 0.0, 0.5}, 0.5);
     ASSERT_EQ(voters.size(), 2u);
     EXPECT_NEAR(voters[1].weight, std::exp(-0.25 / 0.5), 1e-12);
     EXPECT_DOUBLE_EQ(SkeletonTransferOptions{}.layout_weight, 0.0);
     scores[0].layout_distance = -1.0;  // not measured: adds nothing
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.0, 0.0, 0.5), 0);
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.0, 0.0, 0.5}), 0);
 }
 
 TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) {
@@ -810,14 +810,14 @@ TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
 TEST(SkeletonSecondOpinion, TheMatchedShareTellsApartRealizationsWhosePartsMeasureAlike) {
     // judged distances 0.30 and 0.32; the second matched 90 % of the target's nodes, the first 40 %
     const std::vector<RealizationScore> scores = {{true, 0.20, 0.10, 0.4}, {true, 0.22, 0.10, 0.9}};
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.0), 0);   // judged distance only
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.3), 1);   // 0.30 - 0.12 against 0.32 - 0.27
-    EXPECT_EQ(choose_realization(scores, 1.0, 0.03), 0);  // 0.288 against 0.293: the parts decide
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.0}), 0);   // judged distance only
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.3}), 1);   // 0.30 - 0.12 against 0.32 - 0.27
+    EXPECT_EQ(choose_realization(scores, {1.0, 0.03}), 0);  // 0.288 against 0.293: the parts decide
     // far apart in their parts, the matched share does not overrule them
-    EXPECT_EQ(choose_realization({{true, 0.10, 0.05, 0.3}, {true, 0.40, 0.30, 1.0}}, 1.0, 0.3), 0);
+    EXPECT_EQ(choose_realization({{true, 0.10, 0.05, 0.3}, {true, 0.40, 0.30, 1.0}}, {1.0, 0.3}), 0);
     // an unknown share (-1) counts as none matched, a failed realization never counts
-    EXPECT_EQ(choose_realization({{true, 0.30, 0.0, -1.0}, {true, 0.31, 0.0, 0.2}}, 1.0, 0.3), 1);
-    EXPECT_EQ(choose_realization({{false, 0.0, 0.0, 1.0}, {true, 0.9, 0.9, 0.0}}, 1.0, 0.3), 1);
+    EXPECT_EQ(choose_realization({{true, 0.30, 0.0, -1.0}, {true, 0.31, 0.0, 0.2}}, {1.0, 0.3}), 1);
+    EXPECT_EQ(choose_realization({{false, 0.0, 0.0, 1.0}, {true, 0.9, 0.9, 0.0}}, {1.0, 0.3}), 1);
     // the default in the options
     EXPECT_DOUBLE_EQ(SkeletonTransferOptions{}.matched_weight, 0.3);
 }
@@ -833,7 +833,7 @@ TEST(AutoMethod, AFailedRealizationIsRecordedAsNullAndWarnedAbout) {
         {"first source, second target", "no skeleton node pair below t_in",
          {false, 1.0, 0.0, matched_share_of(matched)}, &matched},
         {"second source, first target", "", {true, 0.3, 0.2}, nullptr}};
-    ASSERT_EQ(choose_realization({runs[0].score, runs[1].score, runs[2].score, runs[3].score}, 1.0), 1);
+    ASSERT_EQ(choose_realization({runs[0].score, runs[1].score, runs[2].score, runs[3].score}, {1.0}), 1);
     const nlohmann::json null;
     std::vector<std::vector<nlohmann::json>> pairwise = {{1.0, 0.8, null, 0.5},
                                                          {0.8, 1.0, null, 0.6},
@@ -869,5 +869,5 @@ TEST(AutoMethod, AFailedRealizationIsRecordedAsNullAndWarnedAbout) {
     Report quiet;
     second_opinion_record({runs[0], runs[1]}, 0, {{1.0, 0.8}, {0.8, 1.0}}, quiet);
     EXPECT_FALSE(quiet.has("skeleton_realization_failed"));
-    EXPECT_EQ(choose_realization({runs[2].score, runs[2].score}, 1.0), -1);
+    EXPECT_EQ(choose_realization({runs[2].score, runs[2].score}, {1.0}), -1);
 }

@@ -37,44 +37,35 @@ double share_distance(const AreaShares& a, const AreaShares& b) {
     return 0.5 * d;
 }
 
-double realization_objective(const RealizationScore& score, double thickness_weight,
-                             double matched_weight, double consensus_weight, double layout_weight) {
-    return judged_distance(score.share_distance, score.thickness_distance, thickness_weight) -
-           matched_weight * std::max(0.0, score.matched_share) +
-           (score.consensus >= 0.0 ? consensus_weight * (1.0 - score.consensus) : 0.0) +
-           layout_weight * std::max(0.0, score.layout_distance);
+double realization_objective(const RealizationScore& score, const RealizationWeights& weights) {
+    return judged_distance(score.share_distance, score.thickness_distance, weights.thickness) -
+           weights.matched * std::max(0.0, score.matched_share) +
+           (score.consensus >= 0.0 ? weights.consensus * (1.0 - score.consensus) : 0.0) +
+           weights.layout * std::max(0.0, score.layout_distance);
 }
 
-int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
-                       double matched_weight, double consensus_weight, double layout_weight) {
+int choose_realization(const std::vector<RealizationScore>& scores,
+                       const RealizationWeights& weights) {
     int k = -1;
     double best = 0;
     for (size_t i = 0; i < scores.size(); ++i) {
         if (!scores[i].ok) continue;
-        const double s =
-            realization_objective(scores[i], thickness_weight, matched_weight, consensus_weight,
-                                  layout_weight);
+        const double s = realization_objective(scores[i], weights);
         if (k < 0 || s < best) k = static_cast<int>(i), best = s;
     }
     return k;
 }
 
 std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
-                                      double thickness_weight, double matched_weight,
-                                      double consensus_weight, double temperature,
-                                      double layout_weight) {
+                                      const RealizationWeights& weights, double temperature) {
     std::vector<Voter> voters;
     if (kept < 0 || kept >= static_cast<int>(scores.size())) return voters;
     voters.push_back({kept, 1.0});
     if (!(temperature > 0.0)) return voters;
-    const auto objective = [&](const RealizationScore& score) {
-        return realization_objective(score, thickness_weight, matched_weight, consensus_weight,
-                                     layout_weight);
-    };
-    const double base = objective(scores[kept]);
+    const double base = realization_objective(scores[kept], weights);
     for (size_t i = 0; i < scores.size(); ++i) {
         if (static_cast<int>(i) == kept || !scores[i].ok) continue;
-        const double d = objective(scores[i]) - base;
+        const double d = realization_objective(scores[i], weights) - base;
         const double w = std::exp(-std::max(0.0, d) / temperature);
         if (w >= 1e-3) voters.push_back({static_cast<int>(i), w});
     }
@@ -269,23 +260,21 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
                    leaf_costs = nlohmann::json::array(), consensus = nlohmann::json::array(),
                    layouts = nlohmann::json::array();
     for (const RealizationRecord& r : realizations) {
-        consensus.push_back(r.score.ok && r.score.consensus >= 0 ? nlohmann::json(r.score.consensus)
-                                                                 : nlohmann::json());
-        matched.push_back(r.score.ok && r.score.matched_share >= 0
-                              ? nlohmann::json(r.score.matched_share)
-                              : nlohmann::json());
+        // a realization's value, or null when it failed or (`known` false) has none
+        const auto value = [&r](double v, bool known = true) {
+            return r.score.ok && known ? nlohmann::json(v) : nlohmann::json();
+        };
+        consensus.push_back(value(r.score.consensus, r.score.consensus >= 0));
+        matched.push_back(value(r.score.matched_share, r.score.matched_share >= 0));
         // the leaf cost of each realization's correspondence, as its own report has it (for
         // the record: a signal that might tell the realizations apart)
         const nlohmann::json* st = r.correspondence;
         const bool has = r.score.ok && st && st->is_object();
         leaf_costs.push_back(has && st->contains("log10_leaf_cost") ? (*st)["log10_leaf_cost"]
                                                                     : nlohmann::json());
-        distances.push_back(r.score.ok ? nlohmann::json(r.score.share_distance) : nlohmann::json());
-        thicknesses.push_back(r.score.ok ? nlohmann::json(r.score.thickness_distance)
-                                         : nlohmann::json());
-        layouts.push_back(r.score.ok && r.score.layout_distance >= 0
-                              ? nlohmann::json(r.score.layout_distance)
-                              : nlohmann::json());
+        distances.push_back(value(r.score.share_distance));
+        thicknesses.push_back(value(r.score.thickness_distance));
+        layouts.push_back(value(r.score.layout_distance, r.score.layout_distance >= 0));
         names.push_back(r.name);
         if (!r.score.ok)
             report.warn("skeleton_realization_failed",

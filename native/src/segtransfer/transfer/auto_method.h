@@ -74,18 +74,25 @@ inline double judged_distance(double share_distance, double thickness_distance,
     return share_distance + thickness_weight * thickness_distance;
 }
 
-//! What the realization choice minimises for one realization (choose_realization).
-double realization_objective(const RealizationScore& score, double thickness_weight,
-                             double matched_weight, double consensus_weight,
-                             double layout_weight = 0.0);
+//! How much each of a realization's measures counts in what its choice minimises
+//! (skeleton_transfer.thickness_weight, matched_weight, consensus_weight, layout_weight).
+struct RealizationWeights {
+    double thickness = 1.0;
+    double matched = 0.0;
+    double consensus = 0.0;
+    double layout = 0.0;
+};
 
-//! The realization to keep: the first of the least share_distance + thickness_weight x
-//! thickness_distance - matched_weight x matched_share (an unknown share counts as 0) +
-//! consensus_weight x (1 - consensus) (an unknown consensus adds nothing) + layout_weight x
-//! layout_distance (an unmeasured one adds nothing) among those that ran; -1 when none did.
-int choose_realization(const std::vector<RealizationScore>& scores, double thickness_weight,
-                       double matched_weight = 0.0, double consensus_weight = 0.0,
-                       double layout_weight = 0.0);
+//! What the realization choice minimises for one realization: share_distance + thickness x
+//! thickness_distance - matched x matched_share (an unknown share counts as 0) + consensus x
+//! (1 - consensus) (an unknown consensus adds nothing) + layout x layout_distance (an
+//! unmeasured one adds nothing).
+double realization_objective(const RealizationScore& score, const RealizationWeights& weights);
+
+//! The realization to keep: the first of the least realization_objective among those that ran;
+//! -1 when none did.
+int choose_realization(const std::vector<RealizationScore>& scores,
+                       const RealizationWeights& weights);
 
 //! One realization's vote (skeleton_transfer.vote_temperature): which, and its weight.
 struct Voter {
@@ -98,9 +105,7 @@ struct Voter {
 //! exceeds the kept one's, where that weight is at least 0.001; only the kept one when
 //! temperature <= 0.
 std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
-                                      double thickness_weight, double matched_weight,
-                                      double consensus_weight, double temperature,
-                                      double layout_weight = 0.0);
+                                      const RealizationWeights& weights, double temperature);
 
 //! Per triangle, the label of the largest summed weight over `labelings` (-1, unlabelled,
 //! counts as a label); among tied labels the one seen first in labeling order wins (the first

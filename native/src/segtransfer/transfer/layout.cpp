@@ -24,25 +24,28 @@ LayoutProfile part_layout(const Mesh& mesh, const MeshEdges& edges,
     parts.erase(std::unique(parts.begin(), parts.end()), parts.end());
     if (parts.size() < 2 || !(labelled_area > 0)) return profile;
     const int np = static_cast<int>(parts.size());
-    std::map<int, int> index;
-    for (int i = 0; i < np; ++i) index[parts[i]] = i;
+    // each labelled triangle's part as an index into `parts`, found once
+    std::vector<int> slot(nt, -1);
+    for (size_t t = 0; t < nt; ++t)
+        if (triangle_labels[t] >= 0)
+            slot[t] = static_cast<int>(std::lower_bound(parts.begin(), parts.end(),
+                                                        triangle_labels[t]) - parts.begin());
     // mean[i][j]: area-weighted mean distance of part j's triangles from part i's vertices
     std::vector<std::vector<double>> mean(np, std::vector<double>(np, -1.0));
     tbb::parallel_for(0, np, [&](int i) {
         std::vector<char> sources(mesh.vertex_count(), 0);
         for (size_t t = 0; t < nt; ++t)
-            if (triangle_labels[t] == parts[i])
+            if (slot[t] == i)
                 for (int v : mesh.triangles[t]) sources[v] = 1;
         const std::vector<double> dist = edge_distances_from(mesh, edges, sources);
         std::vector<double> sum(np, 0.0), area(np, 0.0);
         for (size_t t = 0; t < nt; ++t) {
-            if (triangle_labels[t] < 0) continue;
+            if (slot[t] < 0) continue;
             const auto& f = mesh.triangles[t];
             const double d = (dist[f[0]] + dist[f[1]] + dist[f[2]]) / 3.0;
             if (!std::isfinite(d)) continue;
-            const int j = index.at(triangle_labels[t]);
-            sum[j] += areas[t] * d;
-            area[j] += areas[t];
+            sum[slot[t]] += areas[t] * d;
+            area[slot[t]] += areas[t];
         }
         for (int j = 0; j < np; ++j)
             if (area[j] > 0) mean[i][j] = sum[j] / area[j];

@@ -210,6 +210,13 @@ private:
     MeshEdges edges_;                // of *body_, with_layout only
 };
 
+// An option that must be a finite number >= 0: InputError naming it otherwise.
+void require_finite_non_negative(double value, const std::string& name) {
+    if (!(value >= 0.0 && std::isfinite(value)))
+        throw InputError("option '" + name + "' must be a number >= 0, got " +
+                         std::to_string(value));
+}
+
 // A part for a report: its name, or its number when the labels have no names.
 nlohmann::json part_name(const Labels& labels, int v) {
     if (v >= 0 && v < static_cast<int>(labels.names.size())) return labels.names[v];
@@ -453,8 +460,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     }
     const std::vector<double> consensus = realization_consensus(pairwise);
     for (size_t i = 0; i < n; ++i) scores[i].consensus = consensus[i];
-    const int k = choose_realization(scores, so.thickness_weight, so.matched_weight,
-                                     so.consensus_weight, so.layout_weight);
+    const RealizationWeights weighed{so.thickness_weight, so.matched_weight, so.consensus_weight,
+                                     so.layout_weight};
+    const int k = choose_realization(scores, weighed);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
     report.merge(analyses[chosen.pairing.target].report);
@@ -467,9 +475,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         records.push_back({runs[i].pairing.name, errors[i], scores[i], correspondences[i]});
     }
     report.data()["skeleton_second_opinion"] = second_opinion_record(records, k, pairwise, report);
-    const std::vector<Voter> voters = realization_voters(
-        scores, k, so.thickness_weight, so.matched_weight, so.consensus_weight, so.vote_temperature,
-        so.layout_weight);
+    const std::vector<Voter> voters = realization_voters(scores, k, weighed, so.vote_temperature);
     std::vector<int> voted;
     double voters_matched = -1.0;
     if (voters.size() > 1) {
@@ -481,10 +487,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             weights.push_back(v.weight);
             record_voters.push_back(
                 {{"realization", runs[v.realization].pairing.name}, {"weight", v.weight}});
+            voters_matched = std::max(voters_matched, scores[v.realization].matched_share);
         }
         voted = vote_labels(labelings, weights);
-        for (const Voter& v : voters)
-            voters_matched = std::max(voters_matched, scores[v.realization].matched_share);
         nlohmann::json& record = report.data()["skeleton_second_opinion"];
         record["voters"] = record_voters;
         record["vote_agreement_with_chosen"] = label_agreement(areas, voted, runs[k].run.labels);
@@ -656,12 +661,10 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         options.skeleton_transfer.second_opinion && (draws < 2 || draws > 6))
         throw InputError("option 'skeleton_transfer.draws' must be in 2..6, got " +
                          std::to_string(draws));
-    if (const double w = options.skeleton_transfer.layout_weight; !(w >= 0.0 && std::isfinite(w)))
-        throw InputError("option 'skeleton_transfer.layout_weight' must be a number >= 0, got " +
-                         std::to_string(w));
-    if (const double t = options.skeleton_transfer.vote_temperature; !(t >= 0.0 && std::isfinite(t)))
-        throw InputError("option 'skeleton_transfer.vote_temperature' must be a number >= 0, got " +
-                         std::to_string(t));
+    require_finite_non_negative(options.skeleton_transfer.layout_weight,
+                                "skeleton_transfer.layout_weight");
+    require_finite_non_negative(options.skeleton_transfer.vote_temperature,
+                                "skeleton_transfer.vote_temperature");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
