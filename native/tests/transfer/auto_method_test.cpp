@@ -777,6 +777,50 @@ TEST(SkeletonSecondOpinion, EachRealizationsLayoutDistanceIsRecordedAndChecked) 
                    [](TransferOptions& o, double v) { o.skeleton_transfer.layout_weight = v; });
 }
 
+TEST(SkeletonSecondOpinion, TheAnchoredResidualCountsInTheChoice) {
+    // nearer part areas (0.10 against 0.15) but carried farther from the source (0.2 against 0)
+    std::vector<RealizationScore> scores = {{true, 0.10, 0.0}, {true, 0.15, 0.0}};
+    scores[0].anchored_residual = 0.2;
+    scores[1].anchored_residual = 0.0;
+    RealizationWeights weights{1.0, 0.0, 0.0, 0.0, 0.0};
+    EXPECT_EQ(choose_realization(scores, weights), 0);
+    weights.residual = 0.5;
+    EXPECT_EQ(choose_realization(scores, weights), 1);  // 0.20 against 0.15
+    EXPECT_NEAR(realization_objective(scores[0], weights), 0.20, 1e-12);
+    scores[0].anchored_residual = -1.0;  // unknown: adds nothing
+    EXPECT_EQ(choose_realization(scores, weights), 0);
+    EXPECT_DOUBLE_EQ(anchored_residual_of({{"anchored_residual", 0.25}}), 0.25);
+    EXPECT_DOUBLE_EQ(anchored_residual_of({{"anchored_residual", nullptr}}), -1.0);
+    EXPECT_DOUBLE_EQ(anchored_residual_of(nlohmann::json::object()), -1.0);
+}
+
+TEST(SkeletonSecondOpinion, EachRealizationsResidualIsRecordedAndALargeWeightKeepsTheLeast) {
+    const PosedPair pair = posed_pair();
+    auto run = [&](double weight) {
+        return transfer_two_draws(pair, "skeleton", [&](TransferOptions& o) {
+            o.skeleton_transfer.residual_weight = weight;
+        });
+    };
+    const TargetResult result = run(1e3);
+    ASSERT_TRUE(result.ok);
+    const auto& d = result.report.data().at("skeleton_second_opinion");
+    const std::vector<std::string> names = d.at("realizations");
+    ASSERT_EQ(names.size(), 4u);
+    ASSERT_EQ(d.at("anchored_residual").size(), names.size());
+    double least = 1e9;
+    std::string least_name;
+    for (size_t i = 0; i < names.size(); ++i) {
+        const double r = d.at("anchored_residual")[i].get<double>();
+        EXPECT_GT(r, 0.0) << names[i];
+        if (r < least - 1e-12) least = r, least_name = names[i];
+    }
+    EXPECT_EQ(d.at("chosen"), least_name);
+    EXPECT_DOUBLE_EQ(result.report.data().at("skeleton_transfer").at("anchored_residual").get<double>(),
+                     least);
+    expect_refused(pair, {-0.5, std::numeric_limits<double>::infinity()}, "residual_weight",
+                   [](TransferOptions& o, double v) { o.skeleton_transfer.residual_weight = v; });
+}
+
 TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
     // With the vote, auto's rules read the largest matched share among the voting realizations
     // (auto.matched_by_voters); the kept one's is recorded beside it. Off: the kept one's.

@@ -41,7 +41,8 @@ double realization_objective(const RealizationScore& score, const RealizationWei
     return judged_distance(score.share_distance, score.thickness_distance, weights.thickness) -
            weights.matched * std::max(0.0, score.matched_share) +
            (score.consensus >= 0.0 ? weights.consensus * (1.0 - score.consensus) : 0.0) +
-           weights.layout * std::max(0.0, score.layout_distance);
+           weights.layout * std::max(0.0, score.layout_distance) +
+           weights.residual * std::max(0.0, score.anchored_residual);
 }
 
 int choose_realization(const std::vector<RealizationScore>& scores,
@@ -252,13 +253,20 @@ double matched_share_of(const nlohmann::json& skeleton_transfer) {
     return nodes > 0 ? skeleton_transfer.value("target_nodes_matched", 0.0) / nodes : -1.0;
 }
 
+double anchored_residual_of(const nlohmann::json& skeleton_transfer) {
+    const auto r = skeleton_transfer.find("anchored_residual");
+    if (r == skeleton_transfer.end() || !r->is_number()) return -1.0;
+    const double v = r->get<double>();
+    return std::isfinite(v) && v >= 0.0 ? v : -1.0;
+}
+
 nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& realizations, int k,
                                      const std::vector<std::vector<nlohmann::json>>& pairwise,
                                      Report& report) {
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
                    thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
                    leaf_costs = nlohmann::json::array(), consensus = nlohmann::json::array(),
-                   layouts = nlohmann::json::array();
+                   layouts = nlohmann::json::array(), residuals = nlohmann::json::array();
     for (const RealizationRecord& r : realizations) {
         // a realization's value, or null when it failed or (`known` false) has none
         const auto value = [&r](double v, bool known = true) {
@@ -270,8 +278,11 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
         // the record: a signal that might tell the realizations apart)
         const nlohmann::json* st = r.correspondence;
         const bool has = r.score.ok && st && st->is_object();
-        leaf_costs.push_back(has && st->contains("log10_leaf_cost") ? (*st)["log10_leaf_cost"]
-                                                                    : nlohmann::json());
+        const auto recorded = [&](const char* key) {
+            return has && st->contains(key) ? (*st)[key] : nlohmann::json();
+        };
+        leaf_costs.push_back(recorded("log10_leaf_cost"));
+        residuals.push_back(recorded("anchored_residual"));
         distances.push_back(value(r.score.share_distance));
         thicknesses.push_back(value(r.score.thickness_distance));
         layouts.push_back(value(r.score.layout_distance, r.score.layout_distance >= 0));
@@ -294,6 +305,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
             {"matched_share", matched},
             {"consensus", consensus},
             {"log10_leaf_cost", leaf_costs},
+            {"anchored_residual", residuals},
             {"pairwise_agreement", pairwise}};
 }
 

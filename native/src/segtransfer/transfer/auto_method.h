@@ -64,6 +64,7 @@ struct RealizationScore {
     double thickness_distance = 0.0;  //!< part thicknesses against the source's (thickness.h)
     double matched_share = -1.0;      //!< share of the target's skeleton nodes its correspondence labelled directly; -1: unknown
     double consensus = -1.0;          //!< mean label agreement (area share) with the other realizations that ran; -1: unknown (no other)
+    double anchored_residual = -1.0;  //!< the anchored labels' residual (anchored.h); -1: unknown, adds nothing
     double layout_distance = -1.0;    //!< how differently from the source's its parts lie apart along the surface (layout.h; 0 = alike); -1: not measured (skeleton_transfer.layout_weight 0), adds nothing
 };
 
@@ -75,18 +76,19 @@ inline double judged_distance(double share_distance, double thickness_distance,
 }
 
 //! How much each of a realization's measures counts in what its choice minimises
-//! (skeleton_transfer.thickness_weight, matched_weight, consensus_weight, layout_weight).
+//! (skeleton_transfer.thickness_weight, matched_weight, consensus_weight, layout_weight, residual_weight).
 struct RealizationWeights {
     double thickness = 1.0;
     double matched = 0.0;
     double consensus = 0.0;
     double layout = 0.0;
+    double residual = 0.0;
 };
 
 //! What the realization choice minimises for one realization: share_distance + thickness x
 //! thickness_distance - matched x matched_share (an unknown share counts as 0) + consensus x
 //! (1 - consensus) (an unknown consensus adds nothing) + layout x layout_distance (an
-//! unmeasured one adds nothing).
+//! unmeasured one adds nothing) + residual x anchored_residual (an unknown one adds nothing).
 double realization_objective(const RealizationScore& score, const RealizationWeights& weights);
 
 //! The realization to keep: the first of the least realization_objective among those that ran;
@@ -121,6 +123,10 @@ std::vector<double> realization_consensus(const std::vector<std::vector<nlohmann
 //! Share of the target's skeleton nodes the correspondence labelled directly, from the
 //! skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.
 double matched_share_of(const nlohmann::json& skeleton_transfer);
+
+//! The anchored labels' residual from the same report data (`anchored_residual`); -1 when it
+//! has none or it is not a finite number (no vertex was carried).
+double anchored_residual_of(const nlohmann::json& skeleton_transfer);
 
 //! Which analyses one realization of the second opinion matches: the source's and the
 //! target's draw (skeleton_transfer.draws), and its name in the report.

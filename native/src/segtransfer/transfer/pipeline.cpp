@@ -365,12 +365,21 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             run.layout_distance = layout_distance(layout, shares, body->layout(run.labels));
         }
     };
+    // The result's borders snapped (skeleton_transfer.border_snap), after every judgement.
+    auto snapped = [&](SkeletonRun run) {
+        if (so.border_snap.enabled) {
+            StageTimer timer(report, "border_snap");
+            run.labels = snap_borders(target, build_topology(target), std::move(run.labels),
+                                      so.border_snap, report);
+        }
+        return run;
+    };
     if (!two) {
         const AnalysedMesh analysis = analyse_and_extract(t.working(), analysis_options(0),
                                                           options.skeleton, progress, report);
         SkeletonRun run{transfer_on(t, 0, analysis, progress, report)};
         if (body) judge_run(run, {}, report);  // no piece repair without the second opinion
-        return run;
+        return snapped(std::move(run));
     }
     // The target analysed on every draw at once, each with its own report (the analysis is
     // most of the time: the first 90 % of the progress).
@@ -443,6 +452,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
                           correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
         scores.back().layout_distance = r.run.layout_distance;
+        if (const nlohmann::json* st = correspondences.back())
+            scores.back().anchored_residual = anchored_residual_of(*st);
     }
     // Agreement of every two realizations (null for a failed one; the kept one's row is
     // `agreement`) and each one's mean agreement with the others (skeleton_transfer.
@@ -461,7 +472,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const std::vector<double> consensus = realization_consensus(pairwise);
     for (size_t i = 0; i < n; ++i) scores[i].consensus = consensus[i];
     const RealizationWeights weighed{so.thickness_weight, so.matched_weight, so.consensus_weight,
-                                     so.layout_weight};
+                                     so.layout_weight, so.residual_weight};
     const int k = choose_realization(scores, weighed);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
@@ -508,7 +519,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     // thresholds were set on the measures of chosen realizations; a vote's borders measure
     // farther from the source's parts than the least judged realization's do).
     if (!voted.empty()) out.labels = std::move(voted);
-    return out;
+    return snapped(std::move(out));
 }
 
 std::vector<int> PreparedSource::Impl::transfer_on(const ProxiedMesh& t, int source_draw,
@@ -663,6 +674,8 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                          std::to_string(draws));
     require_finite_non_negative(options.skeleton_transfer.layout_weight,
                                 "skeleton_transfer.layout_weight");
+    require_finite_non_negative(options.skeleton_transfer.residual_weight,
+                                "skeleton_transfer.residual_weight");
     require_finite_non_negative(options.skeleton_transfer.vote_temperature,
                                 "skeleton_transfer.vote_temperature");
     validate_labels(source, labels);

@@ -17,6 +17,7 @@
 #include "segtransfer/skeleton/skeleton.h"
 #include "segtransfer/transfer/anchored.h"
 #include "segtransfer/transfer/association.h"
+#include "segtransfer/transfer/border_snap.h"
 #include "segtransfer/transfer/boundaries.h"
 #include "segtransfer/transfer/cutting_region.h"
 #include "segtransfer/transfer/cylinder_param.h"
@@ -39,9 +40,11 @@ struct SkeletonTransferOptions {
     double matched_weight = 0.3;     //!< with second_opinion, a realization's judged distance (above) minus this x the share of the target's skeleton nodes its correspondence labelled directly is what the choice minimises: of two realizations whose parts measure alike, the one that matched more of the target (docs/stages/transfer.md, "Second opinion"); 0: judged distance only
     double consensus_weight = 0.5;   //!< with second_opinion, plus this x (1 - the realization's mean label agreement with the other realizations) in what the choice minimises: a realization that disagrees with the others is a lucky draw more often than a right one, even when its parts measure nearer the source's (docs/stages/transfer.md, "Consensus"); 0: not counted
     double layout_weight = 0.0;      //!< with second_opinion, plus this x the realization's layout distance (1 - the correlation of its parts' distances apart along the surface with the source's, layout.h) in what the choice and the vote weigh: a hand whose fingers are labelled in mirrored or shifted order has the source's part areas and thicknesses but not their layout; 0: not measured (off: 0.5 did not measure better on the benchmark, docs/stages/transfer.md, "Layout")
+    double residual_weight = 0.0;    //!< with second_opinion, plus this x the realization's anchored residual (how far its carried target lands from the source's surface, anchored.h; in units of the source's RMS radius) in what the choice minimises and the vote weighs: a correspondence that pairs a wing with the fuselage carries the wing's surface off the source; 0: not counted (docs/stages/transfer.md, "Residual")
     double vote_temperature = 0.15;  //!< with second_opinion, every realization votes on each target triangle's part with weight exp(-d / this), d = how much more its chosen-by value (above) is than the kept one's (the kept one: weight 1, and it wins ties), so realizations that measure about as well as the kept one correct its stray triangles and those far behind hardly count (docs/stages/transfer.md, "Vote"); 0: the kept realization's labels as they are
     bool repair_pieces = false;      //!< with second_opinion, each realization's parts are repaired where their pieces differ from the source's: a piece (of one part and one target skeleton link) given to a part with fewer pieces than on the source (three handles and one jaw where the source has two of each), or two pieces exchanging their parts, when that lowers the judged distance (areas + thickness_weight x thicknesses) by pieces.min_gain (piece_counts.h); off: it lifts Plier but costs Hand, Human, Chair and Cup (docs/stages/transfer.md, "Piece repair")
     PieceRepairOptions pieces;       //!< the piece repair's options
+    BorderSnapOptions border_snap;   //!< the result's borders moved onto creases and narrow places nearby (border_snap.h; off)
     int smoothing_rounds = 3;        //!< majority-filter passes over triangle neighbours of the node-owner labels (0 = none)
     bool refine_boundaries = false;  //!< carry every source boundary over by chapter 5 and cut the target along them (false: node-owner labels only)
     bool use_snakes = false;         //!< refine each mapped boundary by the snake of 5.6 (false: the mapped boundary is snapped as it is)
@@ -61,7 +64,7 @@ struct SkeletonTransferOptions {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_opinion, draws,
                                                 cross_realizations, thickness_weight,
                                                 matched_weight, consensus_weight, layout_weight,
-                                                vote_temperature, repair_pieces, pieces,
+                                                residual_weight, vote_temperature, repair_pieces, pieces, border_snap,
                                                 smoothing_rounds,
                                                 refine_boundaries, use_snakes, volumetric_ratio,
                                                 max_border_shift, anchored_labels, anchored,

@@ -2,9 +2,7 @@
 
 #include "segtransfer/core/errors.h"
 #include "segtransfer/transfer/association.h"
-
-#include <boost/graph/adjacency_list.hpp>
-#include <boost/graph/boykov_kolmogorov_max_flow.hpp>
+#include "segtransfer/transfer/min_cut.h"
 
 #include <algorithm>
 #include <cmath>
@@ -80,16 +78,6 @@ LinkProfile msp_gradient_profile(const Skeleton& skeleton, const std::vector<dou
 }
 
 namespace {
-
-using Traits = boost::adjacency_list_traits<boost::vecS, boost::vecS, boost::directedS>;
-using FlowGraph = boost::adjacency_list<
-    boost::vecS, boost::vecS, boost::directedS,
-    boost::property<boost::vertex_color_t, boost::default_color_type,
-                    boost::property<boost::vertex_distance_t, long,
-                                    boost::property<boost::vertex_predecessor_t, Traits::edge_descriptor>>>,
-    boost::property<boost::edge_capacity_t, double,
-                    boost::property<boost::edge_residual_capacity_t, double,
-                                    boost::property<boost::edge_reverse_t, Traits::edge_descriptor>>>>;
 
 // Components of the triangles not in `fuzzy` (across manifold edges); -1 for fuzzy triangles.
 std::vector<int> outside_components(const MeshTopology& topo, const std::vector<char>& fuzzy) {
@@ -173,18 +161,8 @@ std::vector<MspBoundary> find_msp_boundaries(const Mesh& mesh, const MeshTopolog
         int m = 0;
         for (int t = 0; t < nt; ++t)
             if (fuzzy[t]) index[t] = m++;
-        FlowGraph g(m + 2);
-        const int src = m, snk = m + 1;
-        auto cap = boost::get(boost::edge_capacity, g);
-        auto rev = boost::get(boost::edge_reverse, g);
-        auto add = [&](int a, int b, double c_ab, double c_ba) {
-            const auto e = boost::add_edge(a, b, g).first;
-            const auto r = boost::add_edge(b, a, g).first;
-            cap[e] = c_ab;
-            cap[r] = c_ba;
-            rev[e] = r;
-            rev[r] = e;
-        };
+        CutGraph g;
+        g.node_count = m;
         auto edge_cap = [&](int a, int b) {
             const double grad = 0.5 * (gradient[a] + gradient[b]);
             return (1.0 / (std::max(grad, 0.0) + options.epsilon)) * (mesh.positions[a] - mesh.positions[b]).norm();
@@ -202,7 +180,8 @@ std::vector<MspBoundary> find_msp_boundaries(const Mesh& mesh, const MeshTopolog
                 if (fuzzy[u]) {
                     if (u < t) continue;  // each dual arc once, both directions
                     const double c = edge_cap(mesh.triangles[t][k], mesh.triangles[t][(k + 1) % 3]);
-                    add(index[t], index[u], c, c);
+                    g.links.push_back({index[t], index[u]});
+                    g.capacities.push_back(c);
                     total += c;
                 } else if (side[u] == 1) {
                     tied[index[t]][0] = 1;
@@ -212,15 +191,15 @@ std::vector<MspBoundary> find_msp_boundaries(const Mesh& mesh, const MeshTopolog
             }
         }
         const double infinite = 10.0 * total + 1.0;
+        g.to_source.assign(m, 0.0);
+        g.to_sink.assign(m, 0.0);
         for (int i = 0; i < m; ++i) {
-            if (tied[i][0]) add(src, i, infinite, 0.0);
-            else if (tied[i][1]) add(i, snk, infinite, 0.0);
+            if (tied[i][0]) g.to_source[i] = infinite;
+            else if (tied[i][1]) g.to_sink[i] = infinite;
         }
-        boost::boykov_kolmogorov_max_flow(g, src, snk);
-        auto color = boost::get(boost::vertex_color, g);
-        const auto black = boost::color_traits<boost::default_color_type>::black();
+        const std::vector<bool> below_side = min_cut_source_side(g);
         auto source_side = [&](int t) {
-            if (fuzzy[t]) return color[index[t]] == black ? 1 : 2;
+            if (fuzzy[t]) return below_side[index[t]] ? 1 : 2;
             return side[t];
         };
         // Cut edges: between the source and the sink side.
