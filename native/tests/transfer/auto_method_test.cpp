@@ -66,12 +66,14 @@ TargetResult transfer_posed(const PosedPair& pair, const TransferOptions& o) {
     return results[0];
 }
 
-// The posed pair transferred by `method` with two draws and `set` applied to the options.
+// The posed pair transferred by `method` with two draws, no border snapping and `set` applied to
+// the options.
 template <class Set>
 TargetResult transfer_two_draws(const PosedPair& pair, const std::string& method, Set&& set) {
     TransferOptions o;
     o.method = method;
     o.skeleton_transfer.draws = 2;
+    o.border_snap.enabled = false;  // the chain's labels as the choice and the vote left them
     set(o);
     return transfer_posed(pair, o);
 }
@@ -236,6 +238,7 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
     const Mesh& posed = pair.posed;
     TransferOptions options;
     options.method = "auto";
+    options.border_snap.enabled = false;  // the alternatives as the vote left them (BorderSnap.*)
     Report report;
     const auto results =
         transfer_labels(source, source_shape.labels, {&source, &posed}, options, Progress(), report);
@@ -372,6 +375,7 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
                    double consensus_weight = SkeletonTransferOptions{}.consensus_weight) {
         TransferOptions o;
         o.method = "skeleton";
+        o.border_snap.enabled = false;  // the realizations' labels as they are
         o.skeleton_transfer.second_opinion = second_opinion;
         o.skeleton_transfer.draws = 2;  // the two numberings (four draws: FourDrawsAdd... below)
         o.skeleton_transfer.consensus_weight = consensus_weight;
@@ -502,6 +506,7 @@ TEST(SkeletonSecondOpinion, FourDrawsAddBothNumberingsAtOneHopMore) {
     auto run = [&](int draws, bool second_opinion = true, int offset = 0) {
         TransferOptions o;
         o.method = "skeleton";
+        o.border_snap.enabled = false;  // the realizations' labels as they are
         o.skeleton_transfer.second_opinion = second_opinion;
         o.skeleton_transfer.draws = draws;
         o.analysis.msp_skip_hops_offset = offset;
@@ -700,6 +705,7 @@ TEST(SkeletonSecondOpinion, TheVotedLabelsAreReportedAndTheTemperatureIsChecked)
     TransferOptions o;
     o.method = "auto";
     o.skeleton_transfer.draws = 2;
+    o.border_snap.enabled = false;
     o.skeleton_transfer.vote_temperature = 1e6;
     const TargetResult automatic = transfer_posed(pair, o);
     ASSERT_TRUE(automatic.ok);
@@ -914,4 +920,47 @@ TEST(AutoMethod, AFailedRealizationIsRecordedAsNullAndWarnedAbout) {
     second_opinion_record({runs[0], runs[1]}, 0, {{1.0, 0.8}, {0.8, 1.0}}, quiet);
     EXPECT_FALSE(quiet.has("skeleton_realization_failed"));
     EXPECT_EQ(choose_realization({runs[2].score, runs[2].score}, {1.0}), -1);
+}
+
+TEST(BorderSnap, OnlyBordersTheSourceKeepsUnderSnappingAreSnappedOnTheTargets) {
+    // The generated figure's parts do not all end at creases: snapping its own labels moves some
+    // borders, and those pairs are left alone on the targets. So on a copy of the source the
+    // skeleton result moves less with the default tolerance than with every pair snapped
+    // (tolerance 1), against the same chain unsnapped.
+    const PosedPair pair = posed_pair();
+    auto onto_itself = [&](bool enabled, double tolerance, Report& report) {
+        TransferOptions o;
+        o.method = "skeleton";
+        o.skeleton_transfer.draws = 2;
+        o.border_snap.enabled = enabled;
+        o.border_snap.source_tolerance = tolerance;
+        const auto results = transfer_labels(pair.source, pair.source_shape.labels, {&pair.source},
+                                             o, Progress(), report);
+        EXPECT_TRUE(results[0].ok) << results[0].error;
+        return triangle_labels_from_polygons(pair.source, results[0].labels);
+    };
+    Report off_report, gated, every;
+    const std::vector<int> off = onto_itself(false, 0.0, off_report);
+    const double gated_agreement =
+        label_agreement(pair.source, onto_itself(true, BorderSnapOptions{}.source_tolerance, gated), off);
+    const double every_agreement = label_agreement(pair.source, onto_itself(true, 1.0, every), off);
+    EXPECT_GT(gated_agreement, every_agreement + 0.005) << gated_agreement << " " << every_agreement;
+    EXPECT_FALSE(off_report.data().contains("border_snap_source"));
+    const auto& record = gated.data().at("border_snap_source");
+    EXPECT_FALSE(record.empty());
+    int snapped = 0;
+    for (const auto& [pair_name, entry] : record.items()) {
+        EXPECT_NE(pair_name.find(" / "), std::string::npos);
+        const bool kept = entry.at("snapped");
+        EXPECT_EQ(kept, entry.at("moved_share").get<double>() <= BorderSnapOptions{}.source_tolerance);
+        snapped += kept;
+    }
+    EXPECT_EQ(gated.counter("border_snap.source_pairs_snapped"), snapped);
+    EXPECT_LT(snapped, gated.counter("border_snap.source_pairs"));
+    EXPECT_EQ(every.counter("border_snap.source_pairs_snapped"),
+              every.counter("border_snap.source_pairs"));
+    expect_refused(pair, {-0.1, std::numeric_limits<double>::quiet_NaN()}, "source_tolerance",
+                   [](TransferOptions& o, double v) { o.border_snap.source_tolerance = v; });
+    expect_refused(pair, {0.0, -1.0}, "border_snap.band",
+                   [](TransferOptions& o, double v) { o.border_snap.band = v; });
 }

@@ -69,6 +69,27 @@ TEST(BorderSnap, ABorderOnAPlainRodOrOnTheCreaseStaysWhereItIs) {
     EXPECT_EQ(snap_borders(m, build_topology(m), on_crease, options, report), on_crease);
 }
 
+TEST(BorderSnap, ABorderNearAHolesRimDoesNotEscapeIntoTheHole) {
+    // An open rod, its border 0.1 below the top rim: without the rim kept, the cheapest cut
+    // would give the strip above the border away and end the part at the hole for free.
+    const Mesh rod = test::cylinder(0.5, 2.0, 48, false);
+    const MeshTopology topo = build_topology(rod);
+    ASSERT_GT(topo.boundary_edge_count, 0);
+    const std::vector<int> labels = split_at(rod, 1.9);
+    BorderSnapOptions options;
+    Report report;
+    const std::vector<int> out = snap_borders(rod, topo, labels, options, report);
+    auto top_area = [&](const std::vector<int>& l) {
+        double area = 0.0;
+        for (int t = 0; t < rod.triangle_count(); ++t)
+            if (l[t] == 1) area += triangle_area(rod, t);
+        return area;
+    };
+    // straightened onto a ring of edges, not given away
+    EXPECT_GT(top_area(out), 0.7 * top_area(labels));
+    EXPECT_GT(label_agreement(rod, out, labels), 0.98);
+}
+
 TEST(BorderSnap, UnlabelledTrianglesAndBadInputAreHandled) {
     const Mesh m = step_rod(32);
     const MeshTopology topo = build_topology(m);

@@ -18,19 +18,20 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-void check(const BorderSnapOptions& o) {
-    auto positive = [](double v, const char* name) {
-        if (!(std::isfinite(v) && v > 0.0))
-            throw InputError(std::string("option 'skeleton_transfer.border_snap.") + name +
-                             "' must be a finite number > 0");
-    };
-    positive(o.band, "band");
+}  // namespace
+
+void check_border_snap_options(const BorderSnapOptions& o) {
+    if (!(std::isfinite(o.band) && o.band > 0.0))
+        throw InputError("option 'border_snap.band' must be a finite number > 0");
     if (!(std::isfinite(o.convex_factor) && o.convex_factor >= 0.0 && o.convex_factor <= 1.0))
-        throw InputError("option 'skeleton_transfer.border_snap.convex_factor' must be in [0, 1]");
+        throw InputError("option 'border_snap.convex_factor' must be in [0, 1]");
     if (!(std::isfinite(o.stay_weight) && o.stay_weight >= 0.0))
-        throw InputError("option 'skeleton_transfer.border_snap.stay_weight' must be a finite "
-                         "number >= 0");
+        throw InputError("option 'border_snap.stay_weight' must be a finite number >= 0");
+    if (!(std::isfinite(o.source_tolerance) && o.source_tolerance >= 0.0))
+        throw InputError("option 'border_snap.source_tolerance' must be a finite number >= 0");
 }
+
+namespace {
 
 // Per triangle edge (t, k): the cut's capacity across it, the edge's length / (1 + its angular
 // distance / the mean angular distance), concave edges at their full angular distance and convex
@@ -75,8 +76,9 @@ std::vector<std::array<double, 3>> crossing_capacities(const Mesh& mesh, const M
 
 std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
                               std::vector<int> labels, const BorderSnapOptions& options,
-                              Report& report) {
-    check(options);
+                              Report& report, const std::set<LabelPair>* only,
+                              std::map<LabelPair, double>* moved_by_pair) {
+    check_border_snap_options(options);
     const int nt = static_cast<int>(mesh.triangles.size());
     if (static_cast<int>(labels.size()) != nt)
         throw InputError("border snapping needs one label per triangle (" +
@@ -105,6 +107,7 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
     std::vector<int> parent(mesh.positions.size());
     std::vector<double> dist(nt), limit(nt);
     for (const auto& [a, b] : pairs) {
+        if (only && !only->count({a, b})) continue;
         // The pair's border edges on the current labels, in connected pieces (by their vertices).
         std::vector<std::pair<int, int>> border;  // (triangle, edge)
         double area_a = 0.0, area_b = 0.0;
@@ -177,7 +180,10 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
         for (const int t : band)
             for (int k = 0; k < 3; ++k) {
                 const int u = nb[t][k];
-                if (u < 0) continue;
+                if (u < 0) {  // a hole's rim (or a non-manifold edge): a cut could end there for
+                    tied[index[t]] = 1;  // free, so the triangles along it keep their part
+                    continue;
+                }
                 if (index[u] >= 0) {
                     if (u < t) continue;
                     g.links.push_back({index[t], index[u]});
@@ -199,7 +205,16 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
         }
         if (!tied_a || !tied_b) continue;  // the band covers a part: leave it
         const std::vector<bool> side = min_cut_source_side(g);
-        for (size_t i = 0; i < band.size(); ++i) labels[band[i]] = side[i] ? a : b;
+        double switched = 0.0;
+        for (size_t i = 0; i < band.size(); ++i) {
+            const int now = side[i] ? a : b;
+            if (now != labels[band[i]]) switched += area[band[i]];
+            labels[band[i]] = now;
+        }
+        if (moved_by_pair) {
+            const double smaller = std::min(area_a, area_b);
+            (*moved_by_pair)[{a, b}] = smaller > 0 ? switched / smaller : 0.0;
+        }
         ++snapped;
     }
     double moved = 0.0;
@@ -208,6 +223,32 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
     report.add_counter("border_snap.pairs", snapped);
     report.add_counter("border_snap.moved_area_share", whole > 0 ? moved / whole : 0.0);
     return labels;
+}
+
+std::set<LabelPair> source_snap_pairs(const Mesh& source, const std::vector<int>& triangle_labels,
+                                      const std::vector<std::string>& names,
+                                      const BorderSnapOptions& options, Report& report) {
+    std::map<LabelPair, double> moved;
+    Report scratch;  // the source's counters are not a target's
+    snap_borders(source, build_topology(source), triangle_labels, options, scratch, nullptr,
+                 &moved);
+    auto name = [&](int v) {
+        return v >= 0 && v < static_cast<int>(names.size()) && !names[v].empty()
+                   ? names[v]
+                   : std::to_string(v);
+    };
+    std::set<LabelPair> kept;
+    nlohmann::json record = nlohmann::json::object();
+    for (const auto& [pair, share] : moved) {
+        const bool snapped = share <= options.source_tolerance;
+        if (snapped) kept.insert(pair);
+        record[name(pair.first) + " / " + name(pair.second)] = {{"moved_share", share},
+                                                                 {"snapped", snapped}};
+    }
+    report.data()["border_snap_source"] = record;
+    report.set_counter("border_snap.source_pairs", static_cast<double>(moved.size()));
+    report.set_counter("border_snap.source_pairs_snapped", static_cast<double>(kept.size()));
+    return kept;
 }
 
 }  // namespace segtransfer

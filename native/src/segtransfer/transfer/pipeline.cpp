@@ -42,7 +42,8 @@ nlohmann::json options_to_json(const TransferOptions& options) {
             {"correspond", options.correspond},
             {"skeleton_transfer", options.skeleton_transfer},
             {"proxy", options.proxy},
-            {"auto", options.auto_method}};
+            {"auto", options.auto_method},
+            {"border_snap", options.border_snap}};
 }
 
 TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions& base) {
@@ -79,6 +80,8 @@ TransferOptions options_from_json(const nlohmann::json& j, const TransferOptions
             apply_options(out.proxy, value, "proxy");
         } else if (key == "auto") {
             apply_options(out.auto_method, value, "auto");
+        } else if (key == "border_snap") {
+            apply_options(out.border_snap, value, "border_snap");
         } else if (key == "name" || key == "description") {
             // preset metadata, not an option
         } else {
@@ -256,6 +259,7 @@ struct PreparedSource::Impl {
     std::map<int, int> piece_counts;      // part -> counted pieces (piece_counts.h), on the source
     ThicknessProfile thickness;           // part -> relative thickness (on the same body)
     LayoutProfile layout;                 // pair of parts -> distance apart (on the same body)
+    std::set<LabelPair> snap_pairs;       // with border_snap: the pairs of parts it may move
     // The skeleton chain's result and its part areas' and thicknesses' distances from the
     // source's (on the target's body; measured when a body is given or the second opinion needs
     // it, else 1 and 0).
@@ -365,12 +369,12 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             run.layout_distance = layout_distance(layout, shares, body->layout(run.labels));
         }
     };
-    // The result's borders snapped (skeleton_transfer.border_snap), after every judgement.
+    // The result's borders snapped (border_snap), after every judgement of the realizations.
     auto snapped = [&](SkeletonRun run) {
-        if (so.border_snap.enabled) {
+        if (options.border_snap.enabled) {
             StageTimer timer(report, "border_snap");
             run.labels = snap_borders(target, build_topology(target), std::move(run.labels),
-                                      so.border_snap, report);
+                                      options.border_snap, report, &snap_pairs);
         }
         return run;
     };
@@ -674,6 +678,7 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                          std::to_string(draws));
     require_finite_non_negative(options.skeleton_transfer.layout_weight,
                                 "skeleton_transfer.layout_weight");
+    check_border_snap_options(options.border_snap);
     require_finite_non_negative(options.skeleton_transfer.residual_weight,
                                 "skeleton_transfer.residual_weight");
     require_finite_non_negative(options.skeleton_transfer.vote_temperature,
@@ -682,6 +687,11 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
         throw InputError("the source has no labelled faces");
+    if (options.border_snap.enabled && options.method != "nearest") {
+        StageTimer snap_timer(report, "border_snap_source");
+        impl_->snap_pairs =
+            source_snap_pairs(source, tri_labels, labels.names, options.border_snap, report);
+    }
     {
         Mesh body;
         std::vector<int> kept, body_labels;

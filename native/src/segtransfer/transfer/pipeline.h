@@ -11,6 +11,7 @@
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/proxy/proxy.h"
 #include "segtransfer/transfer/auto_method.h"
+#include "segtransfer/transfer/border_snap.h"
 #include "segtransfer/transfer/skeleton_method.h"
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,7 @@ struct TransferOptions {
     SkeletonTransferOptions skeleton_transfer;  //!< labels from the correspondence (`skeleton` method)
     AutoOptions auto_method;         //!< the choice between the two (`auto` method; JSON key "auto")
     ProxyOptions proxy;              //!< watertight proxy of input that is not one closed manifold piece (`skeleton`; `nearest` only relabels small pieces)
+    BorderSnapOptions border_snap;   //!< the skeleton chain's result (`skeleton`, and `auto`'s skeleton candidate): its borders moved onto creases and narrow places nearby (border_snap.h)
 };
 
 //! The methods this build knows, in the order `--help` lists them.

@@ -17,7 +17,6 @@
 #include "segtransfer/skeleton/skeleton.h"
 #include "segtransfer/transfer/anchored.h"
 #include "segtransfer/transfer/association.h"
-#include "segtransfer/transfer/border_snap.h"
 #include "segtransfer/transfer/boundaries.h"
 #include "segtransfer/transfer/cutting_region.h"
 #include "segtransfer/transfer/cylinder_param.h"
@@ -44,7 +43,6 @@ struct SkeletonTransferOptions {
     double vote_temperature = 0.15;  //!< with second_opinion, every realization votes on each target triangle's part with weight exp(-d / this), d = how much more its chosen-by value (above) is than the kept one's (the kept one: weight 1, and it wins ties), so realizations that measure about as well as the kept one correct its stray triangles and those far behind hardly count (docs/stages/transfer.md, "Vote"); 0: the kept realization's labels as they are
     bool repair_pieces = false;      //!< with second_opinion, each realization's parts are repaired where their pieces differ from the source's: a piece (of one part and one target skeleton link) given to a part with fewer pieces than on the source (three handles and one jaw where the source has two of each), or two pieces exchanging their parts, when that lowers the judged distance (areas + thickness_weight x thicknesses) by pieces.min_gain (piece_counts.h); off: it lifts Plier but costs Hand, Human, Chair and Cup (docs/stages/transfer.md, "Piece repair")
     PieceRepairOptions pieces;       //!< the piece repair's options
-    BorderSnapOptions border_snap;   //!< the result's borders moved onto creases and narrow places nearby (border_snap.h; off)
     int smoothing_rounds = 3;        //!< majority-filter passes over triangle neighbours of the node-owner labels (0 = none)
     bool refine_boundaries = false;  //!< carry every source boundary over by chapter 5 and cut the target along them (false: node-owner labels only)
     bool use_snakes = false;         //!< refine each mapped boundary by the snake of 5.6 (false: the mapped boundary is snapped as it is)
@@ -64,7 +62,7 @@ struct SkeletonTransferOptions {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_opinion, draws,
                                                 cross_realizations, thickness_weight,
                                                 matched_weight, consensus_weight, layout_weight,
-                                                residual_weight, vote_temperature, repair_pieces, pieces, border_snap,
+                                                residual_weight, vote_temperature, repair_pieces, pieces,
                                                 smoothing_rounds,
                                                 refine_boundaries, use_snakes, volumetric_ratio,
                                                 max_border_shift, anchored_labels, anchored,
