@@ -86,7 +86,7 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
     const auto& nb = topology.triangle_neighbors;
     const std::vector<std::array<double, 3>> capacity =
         crossing_capacities(mesh, topology, options.convex_factor);
-    std::vector<double> area(nt), total_area;
+    std::vector<double> area(nt);
     std::vector<Vec3> centroid(nt);
     double whole = 0.0;
     for (int t = 0; t < nt; ++t) {
