@@ -100,6 +100,25 @@ TEST(ProxyPipeline, SmallPiecesStayOutOfTheRigidAlignment) {
     EXPECT_NE(kept["align"]["scale"].get<double>(), clean["align"]["scale"].get<double>());
 }
 
+TEST(ProxyPipeline, SplitSeamsChangeNothingInTheSnappedSkeletonResult) {
+    // The border snapping walks the target welded: split seams (duplicated vertices along
+    // export seams) would otherwise cut the surface apart, and the borders along them stay put.
+    const Case source = make_case(0, 0.0);
+    const Case target = make_case(3, 0.2);
+    const Case seams = defective(target, DefectKind::Seams);
+    ASSERT_GT(seams.mesh.vertex_count(), target.mesh.vertex_count());
+    TransferOptions o;
+    o.method = "skeleton";
+    o.skeleton_transfer.second_opinion = false;
+    o.border_snap.source_tolerance = 1.0;  // every pair snapped: the figure's parts are not at creases
+    const double clean = transfer_accuracy(source, target, o);
+    const double split = transfer_accuracy(source, seams, o);
+    EXPECT_NEAR(split, clean, 1e-9);
+    TransferOptions unsnapped = o;
+    unsnapped.border_snap.enabled = false;
+    EXPECT_GT(std::abs(transfer_accuracy(source, target, unsnapped) - clean), 1e-4);  // it snapped
+}
+
 TEST(ProxyPipeline, SkeletonMethodRunsOnTheProxyOfAnOpenTarget) {
     const Case source = make_case(0, 0.0);
     const Case target = make_case(3, 0.2);

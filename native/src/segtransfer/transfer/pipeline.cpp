@@ -369,11 +369,13 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             run.layout_distance = layout_distance(layout, shares, body->layout(run.labels));
         }
     };
-    // The result's borders snapped (border_snap), after every judgement of the realizations.
+    // The result's borders snapped (border_snap), after every judgement of the realizations;
+    // on the target welded, so that split seams do not cut its surface apart.
     auto snapped = [&](SkeletonRun run) {
         if (options.border_snap.enabled) {
             StageTimer timer(report, "border_snap");
-            run.labels = snap_borders(target, build_topology(target), std::move(run.labels),
+            const Mesh& joined = edges ? welded : (welded = welded_mesh(target, options.proxy));
+            run.labels = snap_borders(joined, build_topology(joined), std::move(run.labels),
                                       options.border_snap, report, &snap_pairs);
         }
         return run;
@@ -689,8 +691,8 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         throw InputError("the source has no labelled faces");
     if (options.border_snap.enabled && options.method != "nearest") {
         StageTimer snap_timer(report, "border_snap_source");
-        impl_->snap_pairs =
-            source_snap_pairs(source, tri_labels, labels.names, options.border_snap, report);
+        impl_->snap_pairs = source_snap_pairs(welded_mesh(source, options.proxy), tri_labels,
+                                              labels.names, options.border_snap, report);
     }
     {
         Mesh body;
