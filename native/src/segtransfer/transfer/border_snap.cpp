@@ -33,20 +33,21 @@ void check_border_snap_options(const BorderSnapOptions& o) {
 
 namespace {
 
+// Length of edge k of triangle t (corners k and k + 1).
+double edge_length(const Mesh& mesh, int t, int k) {
+    return (mesh.positions[mesh.triangles[t][k]] - mesh.positions[mesh.triangles[t][(k + 1) % 3]])
+        .norm();
+}
+
 // Per triangle edge (t, k): the cut's capacity across it, the edge's length / (1 + its angular
 // distance / the mean angular distance), concave edges at their full angular distance and convex
 // ones at convex_factor of it (Katz and Tal); 0 where there is no neighbour.
 std::vector<std::array<double, 3>> crossing_capacities(const Mesh& mesh, const MeshTopology& topo,
+                                                       const std::vector<Vec3>& centroid,
                                                        double convex_factor) {
     const int nt = static_cast<int>(mesh.triangles.size());
-    std::vector<Vec3> normal(nt), centroid(nt);
-    for (int t = 0; t < nt; ++t) {
-        const auto& f = mesh.triangles[t];
-        const Vec3 &a = mesh.positions[f[0]], &b = mesh.positions[f[1]], &c = mesh.positions[f[2]];
-        const Vec3 n = (b - a).cross(c - a);
-        normal[t] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
-        centroid[t] = (a + b + c) / 3.0;
-    }
+    std::vector<Vec3> normal(nt);
+    for (int t = 0; t < nt; ++t) normal[t] = triangle_normal(mesh, t);
     std::vector<std::array<double, 3>> angular(nt, {0.0, 0.0, 0.0});
     double sum = 0.0;
     int count = 0;
@@ -65,9 +66,8 @@ std::vector<std::array<double, 3>> crossing_capacities(const Mesh& mesh, const M
     for (int t = 0; t < nt; ++t)
         for (int k = 0; k < 3; ++k) {
             if (topo.triangle_neighbors[t][k] < 0) continue;
-            const double length = (mesh.positions[mesh.triangles[t][k]] -
-                                   mesh.positions[mesh.triangles[t][(k + 1) % 3]]).norm();
-            capacity[t][k] = length / (1.0 + (mean > 0 ? angular[t][k] / mean : 0.0));
+            capacity[t][k] =
+                edge_length(mesh, t, k) / (1.0 + (mean > 0 ? angular[t][k] / mean : 0.0));
         }
     return capacity;
 }
@@ -84,19 +84,14 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
         throw InputError("border snapping needs one label per triangle (" +
                          std::to_string(labels.size()) + " for " + std::to_string(nt) + ")");
     const auto& nb = topology.triangle_neighbors;
-    const std::vector<std::array<double, 3>> capacity =
-        crossing_capacities(mesh, topology, options.convex_factor);
-    std::vector<double> area(nt);
+    const std::vector<double> area = triangle_areas(mesh);
     std::vector<Vec3> centroid(nt);
+    for (int t = 0; t < nt; ++t) centroid[t] = triangle_centroid(mesh, t);
+    const std::vector<std::array<double, 3>> capacity =
+        crossing_capacities(mesh, topology, centroid, options.convex_factor);
     double whole = 0.0;
-    for (int t = 0; t < nt; ++t) {
-        const auto& f = mesh.triangles[t];
-        const Vec3 &a = mesh.positions[f[0]], &b = mesh.positions[f[1]], &c = mesh.positions[f[2]];
-        area[t] = 0.5 * (b - a).cross(c - a).norm();
-        centroid[t] = (a + b + c) / 3.0;
-        whole += area[t];
-    }
-    std::set<std::pair<int, int>> pairs;
+    for (const double a : area) whole += a;
+    std::set<LabelPair> pairs;
     for (int t = 0; t < nt; ++t)
         for (int k = 0; k < 3; ++k)
             if (const int u = nb[t][k]; u >= 0 && labels[t] >= 0 && labels[u] >= 0 &&
@@ -105,9 +100,15 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
     const std::vector<int> before = labels;
     int snapped = 0;
     std::vector<int> parent(mesh.positions.size());
-    std::vector<double> dist(nt), limit(nt);
+    // per triangle, reset after each pair on the triangles of its band (the only ones it set)
+    std::vector<double> dist(nt, -1.0), limit(nt);
+    std::vector<char> done(nt, 0);
+    std::vector<int> index(nt, -1);
+    std::vector<int> band;
     for (const auto& [a, b] : pairs) {
         if (only && !only->count({a, b})) continue;
+        for (const int t : band) dist[t] = -1.0, done[t] = 0, index[t] = -1;
+        band.clear();
         // The pair's border edges on the current labels, in connected pieces (by their vertices).
         std::vector<std::pair<int, int>> border;  // (triangle, edge)
         double area_a = 0.0, area_b = 0.0;
@@ -128,12 +129,9 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
         }
         std::map<int, double> piece_length;
         for (const auto& [t, k] : border)
-            piece_length[find_root(parent, mesh.triangles[t][k])] +=
-                (mesh.positions[mesh.triangles[t][k]] -
-                 mesh.positions[mesh.triangles[t][(k + 1) % 3]]).norm();
+            piece_length[find_root(parent, mesh.triangles[t][k])] += edge_length(mesh, t, k);
         const double cap = std::sqrt(std::min(area_a, area_b) / kPi);
         // The band: triangles of a or b within their nearest border piece's half-width.
-        std::fill(dist.begin(), dist.end(), -1.0);
         using Item = std::pair<double, int>;
         std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
         for (const auto& [t, k] : border) {
@@ -150,8 +148,6 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
                 queue.push({0.0, s});
             }
         }
-        std::vector<int> band;
-        std::vector<char> done(nt, 0);
         while (!queue.empty()) {
             const auto [d, t] = queue.top();
             queue.pop();
@@ -169,7 +165,6 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
             }
         }
         // The cut: band triangles tied to their part where the band meets its part outside.
-        std::vector<int> index(nt, -1);
         for (size_t i = 0; i < band.size(); ++i) index[band[i]] = static_cast<int>(i);
         CutGraph g;
         g.node_count = static_cast<int>(band.size());
