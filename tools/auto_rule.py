@@ -63,7 +63,8 @@ def rule(r, trust_chamfer, min_matched, max_share, min_gain, min_thickness_gain=
         return clearly and judged
 
     if r["matched"] < min_matched:
-        if min_thickness_gain is None or not loose or r["skel_share"] > max_share:
+        if (min_thickness_gain is None or (not loose and not compare_when_tight)
+                or r["skel_share"] > max_share):
             return rigid
         return "skeleton" if clearly_better() else rigid
     if r["skel_share"] > max_share:

@@ -147,7 +147,7 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     EXPECT_EQ(c.method, "skeleton");
     EXPECT_NE(c.reason.find("loose"), std::string::npos) << c.reason;
 
-    // Below the matched share, on a loose fit, the skeleton result is kept only when its part
+    // Below the matched share the skeleton result is kept only when its part
     // thicknesses are clearly nearer the source's and areas + thicknesses no farther.
     const double few = o.min_matched_share / 2;
     AutoCandidate rigid = candidate(0.3, loose);
@@ -198,7 +198,15 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     AutoCandidate implausible = matched_thinner;
     implausible.share_distance = o.max_share_distance + 0.01;
     EXPECT_EQ(choose_auto(tight_rigid, implausible, o, 10.0).method, "nearest");
-    EXPECT_EQ(choose_auto(tight_rigid, thinner, o, 1.0).method, "nearest");  // few nodes matched
+    // Few nodes matched on a close fit: the same test decides (Teddy 164 with its quads: 58 % of
+    // its nodes matched, chamfer 0.079, part thicknesses 0.079 against the rigid result's 0.137).
+    c = choose_auto(tight_rigid, thinner, o, 1.0);
+    EXPECT_EQ(c.method, "skeleton");
+    EXPECT_NE(c.reason.find("labelled only"), std::string::npos) << c.reason;
+    EXPECT_NE(c.reason.find("is close"), std::string::npos) << c.reason;
+    EXPECT_EQ(choose_auto(tight_rigid, thinner, tight_decides, 1.0).method, "nearest");
+    EXPECT_EQ(choose_auto(tight_rigid, thinner, refuse, 1.0).method, "nearest");
+    EXPECT_EQ(choose_auto(tight_rigid, slightly, o, 1.0).method, "nearest");
 
     // With several realizations the nearest one's part areas judge whether the chain can be
     // trusted here (the kept one was chosen by areas and thicknesses together).
@@ -351,11 +359,42 @@ TEST(AutoMethod, APartFallbackThatPutsThePartAreasFartherFromTheSourcesIsRefused
     EXPECT_EQ(fall_back_per_part(m, source, rigid, labels, o, prefers_rigid).at("1").at("method"),
               "nearest");
     EXPECT_EQ(labels, rigid);
-    // Without the check the fallback goes through.
+    // Without the checks the fallback goes through (the rigid result as a whole measures
+    // farther here too: 0.83 from the source's part areas against the skeleton result's 0.25).
     o.fallback_needs_nearer_parts = false;
     labels = skeleton;
+    EXPECT_EQ(fall_back_per_part(m, source, rigid, labels, o).at("1").at("refused_because"),
+              "the rigid result measures farther from the source's parts");
+    EXPECT_EQ(labels, skeleton);
+    o.fallback_needs_nearer_rigid = false;
     EXPECT_EQ(fall_back_per_part(m, source, rigid, labels, o).at("1").at("method"), "nearest");
     EXPECT_EQ(labels, rigid);
+}
+
+TEST(AutoMethod, APartFallbackFromARigidResultThatMeasuresFartherThanTheSkeletonsIsRefused) {
+    // The fallback itself would come nearer the source's parts (0.2 against the skeleton
+    // result's 0.5), but the rigid result as a whole measures farther (0.9): its labels are no
+    // safer a guess for the weak part (Bird 248 with a hole: the rigid result 0.39 accurate,
+    // the skeleton result 0.97, its body 0.32 x the source's share).
+    const Mesh m = three_triangles();
+    const AreaShares source{{0, 1.0 / 6}, {1, 1.0 / 6}, {2, 2.0 / 3}};
+    const std::vector<int> rigid{2, 1, 2};
+    const std::vector<int> skeleton{0, 0, 2};  // part 1 missing; the fallback gives {0, 1, 2}
+    const LabelFarness farness = [&](const std::vector<int>& l) {
+        return l == rigid ? 0.9 : l == skeleton ? 0.5 : 0.2;
+    };
+    AutoOptions o;
+    o.max_part_ratio = 2;
+    std::vector<int> labels = skeleton;
+    auto parts = fall_back_per_part(m, source, rigid, labels, o, farness);
+    EXPECT_EQ(labels, skeleton);
+    EXPECT_TRUE(parts.at("1").at("refused_fallback").get<bool>());
+    EXPECT_EQ(parts.at("1").at("refused_because"),
+              "the rigid result measures farther from the source's parts");
+    o.fallback_needs_nearer_rigid = false;
+    parts = fall_back_per_part(m, source, rigid, labels, o, farness);
+    EXPECT_EQ(parts.at("1").at("method"), "nearest");
+    EXPECT_EQ(labels, (std::vector<int>{0, 1, 2}));
 }
 
 TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNearestTheSources) {
@@ -924,9 +963,9 @@ TEST(AutoMethod, AFailedRealizationIsRecordedAsNullAndWarnedAbout) {
 
 TEST(BorderSnap, OnlyBordersTheSourceKeepsUnderSnappingAreSnappedOnTheTargets) {
     // The generated figure's parts do not all end at creases: snapping its own labels moves some
-    // borders, and those pairs are left alone on the targets. So on a copy of the source the
-    // skeleton result moves less with the default tolerance than with every pair snapped
-    // (tolerance 1), against the same chain unsnapped.
+    // borders, and with a tolerance of 5 % those pairs are left alone on the targets. So on a
+    // copy of the source the skeleton result moves less with that tolerance than with every pair
+    // snapped (tolerance 1, the default since stop 36), against the same chain unsnapped.
     const PosedPair pair = posed_pair();
     auto onto_itself = [&](bool enabled, double tolerance, Report& report) {
         TransferOptions o;
@@ -939,10 +978,12 @@ TEST(BorderSnap, OnlyBordersTheSourceKeepsUnderSnappingAreSnappedOnTheTargets) {
         EXPECT_TRUE(results[0].ok) << results[0].error;
         return triangle_labels_from_polygons(pair.source, results[0].labels);
     };
+    const double gate = 0.05;
+    EXPECT_GE(BorderSnapOptions{}.source_tolerance, 1.0);  // the default: every pair
     Report off_report, gated, every;
     const std::vector<int> off = onto_itself(false, 0.0, off_report);
     const double gated_agreement =
-        label_agreement(pair.source, onto_itself(true, BorderSnapOptions{}.source_tolerance, gated), off);
+        label_agreement(pair.source, onto_itself(true, gate, gated), off);
     const double every_agreement = label_agreement(pair.source, onto_itself(true, 1.0, every), off);
     EXPECT_GT(gated_agreement, every_agreement + 0.005) << gated_agreement << " " << every_agreement;
     EXPECT_FALSE(off_report.data().contains("border_snap_source"));
@@ -952,7 +993,7 @@ TEST(BorderSnap, OnlyBordersTheSourceKeepsUnderSnappingAreSnappedOnTheTargets) {
     for (const auto& [pair_name, entry] : record.items()) {
         EXPECT_NE(pair_name.find(" / "), std::string::npos);
         const bool kept = entry.at("snapped");
-        EXPECT_EQ(kept, entry.at("moved_share").get<double>() <= BorderSnapOptions{}.source_tolerance);
+        EXPECT_EQ(kept, entry.at("moved_share").get<double>() <= gate);
         snapped += kept;
     }
     EXPECT_EQ(gated.counter("border_snap.source_pairs_snapped"), snapped);

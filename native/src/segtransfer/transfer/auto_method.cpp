@@ -186,15 +186,18 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
         const std::string few = "the skeleton correspondence labelled only " +
                                 number(100 * skeleton.matched_share) + "% of the target's nodes (< " +
                                 number(100 * options.min_matched_share) + "%)";
-        if (!options.compare_below_matched || !loose || areas > options.max_share_distance)
-            return {"nearest", few};
+        // On a close fit the comparison is rule 4's (compare_when_tight); a fit's closeness does
+        // not make a poorly explained skeleton result that measures clearly better any worse.
+        const bool compare = options.compare_below_matched && (loose || options.compare_when_tight);
+        if (!compare || areas > options.max_share_distance) return {"nearest", few};
         // Little of the target was explained by the correspondence: the skeleton result must show
         // clearly better parts than the rigid one.
         const PartComparison parts = compare_parts(nearest, skeleton, options, thickness_weight);
+        const std::string fit = std::string(loose ? "loose" : "close") + " (chamfer " +
+                                number(nearest.chamfer) + ")";
         if (parts.better)
-            return {"skeleton", few + ", but the rigid alignment is loose (chamfer " +
-                                    number(nearest.chamfer) +
-                                    ") and the skeleton result measures clearly nearer the source (" +
+            return {"skeleton", few + ", but the rigid alignment is " + fit +
+                                    " and the skeleton result measures clearly nearer the source (" +
                                     parts.why + ")"};
         return {"nearest", few + ", and the skeleton result is not clearly better than the rigid one (" +
                                parts.why + ")"};
@@ -326,21 +329,27 @@ nlohmann::json fall_back_per_part(const Mesh& target, const AreaShares& source_s
                                        {"area_ratio", ratio}};
     }
     if (weak.empty()) return parts;
-    std::vector<int> fallen = labels;
-    for (size_t t = 0; t < fallen.size() && t < rigid_labels.size(); ++t)
-        if (weak.count(fallen[t]) || weak.count(rigid_labels[t])) fallen[t] = rigid_labels[t];
     const LabelFarness by_areas = [&](const std::vector<int>& l) {
         return share_distance(source_shares, part_area_shares(target, l));
     };
     const LabelFarness& far = farness ? farness : by_areas;
-    if (options.fallback_needs_nearer_parts && far(fallen) >= far(labels)) {
+    const auto refuse = [&](const char* why) {
         for (const int part : weak) {
             nlohmann::json& decision = parts[std::to_string(part)];
             decision["method"] = "skeleton";
             decision["refused_fallback"] = true;
+            decision["refused_because"] = why;
         }
         return parts;
-    }
+    };
+    const double skeleton_far = far(labels);
+    if (options.fallback_needs_nearer_rigid && far(rigid_labels) > skeleton_far)
+        return refuse("the rigid result measures farther from the source's parts");
+    std::vector<int> fallen = labels;
+    for (size_t t = 0; t < fallen.size() && t < rigid_labels.size(); ++t)
+        if (weak.count(fallen[t]) || weak.count(rigid_labels[t])) fallen[t] = rigid_labels[t];
+    if (options.fallback_needs_nearer_parts && far(fallen) >= skeleton_far)
+        return refuse("the fallback would not bring the parts nearer the source's");
     labels = std::move(fallen);
     return parts;
 }

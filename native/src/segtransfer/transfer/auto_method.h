@@ -28,11 +28,12 @@ struct AutoOptions {
     double min_agreement_gain = 0.1;   //!< a candidate replaces the best-fitting one only when it agrees with the skeleton result on at least this much more of the area
     double disagreement_override = 0.2;  //!< when the rigid and skeleton results agree on less than this share of the area and the rigid fit is loose, one of them is badly wrong and the skeleton result is kept even if its part areas are far from the source's (0 = never)
     double max_part_ratio = 3.0;       //!< per-part fallback when the skeleton decides: a part whose area share on the target is more than this times, or less than 1/this of, the source's takes the rigid result where either result puts it (0 = off)
-    bool compare_below_matched = true;  //!< a skeleton result below min_matched_share is still kept, on a loose rigid fit with plausible part areas, when its part thicknesses are nearer the source's than the rigid result's by at least min_thickness_gain and its part areas + thickness_weight x thicknesses are no farther (false: refused outright)
+    bool compare_below_matched = true;  //!< a skeleton result below min_matched_share is still kept, with plausible part areas (on a close rigid fit only with compare_when_tight too), when its part thicknesses are nearer the source's than the rigid result's by at least min_thickness_gain and its part areas + thickness_weight x thicknesses are no farther (false: refused outright)
     double min_thickness_gain = 0.03;  //!< see compare_below_matched and compare_when_tight (ln units, thickness.h)
     bool fallback_needs_nearer_parts = true;  //!< the per-part fallback (max_part_ratio) is kept only when it brings the result's part areas + thickness_weight x part thicknesses nearer the source's; otherwise the skeleton result stays whole
+    bool fallback_needs_nearer_rigid = true;  //!< the per-part fallback is also refused when the rigid result as a whole measures farther from the source's parts (areas + thickness_weight x thicknesses) than the skeleton result: its labels are then no safer guess for the weak parts (Bird 248 with a hole: body 0.32 x the source's, the rigid result 0.56 from the source's against 0.47)
     bool matched_by_voters = true;     //!< with the skeleton chain's realizations voting (skeleton_transfer.vote_temperature), the matched share the rules read is the largest among the voters' (the vote's labels are theirs: the chain explained the target when one of them did; docs/stages/auto.md); false: the kept realization's
-    bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (matched share and part areas as above) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
+    bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (part areas as above; below the matched share see compare_below_matched) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
@@ -40,7 +41,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_
                                                 max_part_ratio, compare_below_matched,
                                                 min_thickness_gain, guide_needs_nearer_parts,
                                                 compare_when_tight, fallback_needs_nearer_parts,
-                                                matched_by_voters)
+                                                fallback_needs_nearer_rigid, matched_by_voters)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).

@@ -26,7 +26,7 @@ struct BorderSnapOptions {
     double band = 0.5;            //!< a border may move up to this x its radius (its length / 2 pi, at most the smaller part's sqrt(area / pi)) either way
     double convex_factor = 0.1;   //!< a convex edge's angular distance counts this much of a concave one's (Katz and Tal's eta)
     double stay_weight = 1.0;     //!< weight of the cost of moving a triangle from its part (its area x its distance from the border / the band's half-width squared) against the cut's capacities
-    double source_tolerance = 0.05;  //!< a pair of parts is snapped on the targets only when snapping the source's own labels moves at most this share of the smaller part's area between the two (the source draws that border at a crease); 1: every pair
+    double source_tolerance = 1.0;  //!< a pair of parts is snapped on the targets only when snapping the source's own labels moves at most this share of the smaller part's area between the two (the source draws that border at a crease); 1 (the default since stop 36): every pair; lower it to keep borders the source's labeller drew away from creases where the chain puts them
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BorderSnapOptions, enabled, band, convex_factor,
                                                 stay_weight, source_tolerance)
