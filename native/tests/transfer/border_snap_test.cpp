@@ -112,3 +112,41 @@ TEST(BorderSnap, UnlabelledTrianglesAndBadInputAreHandled) {
     bad.stay_weight = -1.0;
     EXPECT_THROW(snap_borders(m, topo, labels, bad, report), InputError);
 }
+
+TEST(BorderSnap, APieceOfAPartInsideTheBandIsKeptAndAStrayIslandIsNot) {
+    // A rod (z in [-2, 2]): part 1 above z = 1 and, as a second piece of the same part, a ring
+    // 0.2 high about z = 0 (a bracelet: 16 % of the part), which the band of its own borders
+    // (half-width 0.25) covers; and a stray island of part 1 of a few triangles below.
+    const Mesh rod = test::cylinder(0.5, 2.0, 48);
+    const MeshTopology topo = build_topology(rod);
+    std::vector<int> labels(rod.triangle_count(), 0);
+    int island = -1;
+    for (int t = 0; t < rod.triangle_count(); ++t) {
+        const Vec3 c = triangle_centroid(rod, t);
+        const bool side = std::abs(c.x() * c.x() + c.y() * c.y() - 0.25) < 0.01;
+        if (c.z() > 1.0 || (side && std::abs(c.z()) < 0.1)) labels[t] = 1;
+        if (island < 0 && side && c.z() < -1.0 && c.x() > 0.45) island = t;
+    }
+    ASSERT_GE(island, 0);
+    labels[island] = 1;
+    const auto part_area = [&](const std::vector<int>& l, auto&& where) {
+        double sum = 0.0;
+        for (int t = 0; t < rod.triangle_count(); ++t)
+            if (l[t] == 1 && where(triangle_centroid(rod, t))) sum += triangle_area(rod, t);
+        return sum;
+    };
+    const auto ring = [](const Vec3& c) { return std::abs(c.z()) < 0.5; };
+    const auto below = [](const Vec3& c) { return c.z() < -0.5; };
+    BorderSnapOptions options;
+    Report kept_report, gone_report;
+    const std::vector<int> kept = snap_borders(rod, topo, labels, options, kept_report);
+    EXPECT_GE(part_area(kept, ring), part_area(labels, ring) - 1e-9);
+    EXPECT_EQ(part_area(kept, below), 0.0);  // the island (< 10 % of its part) goes
+    EXPECT_EQ(kept_report.counter("border_snap.pieces_kept"), 1.0);
+    options.keep_piece_share = 2.0;  // any piece may go: the cut takes the ring away too
+    const std::vector<int> gone = snap_borders(rod, topo, labels, options, gone_report);
+    EXPECT_LT(part_area(gone, ring), 0.1 * part_area(labels, ring));
+    EXPECT_EQ(gone_report.counter("border_snap.pieces_kept"), 0.0);
+    options.keep_piece_share = -0.1;
+    EXPECT_THROW(snap_borders(rod, topo, labels, options, gone_report), InputError);
+}
