@@ -27,8 +27,6 @@ void check_border_snap_options(const BorderSnapOptions& o) {
         throw InputError("option 'border_snap.convex_factor' must be in [0, 1]");
     if (!(std::isfinite(o.stay_weight) && o.stay_weight >= 0.0))
         throw InputError("option 'border_snap.stay_weight' must be a finite number >= 0");
-    if (!(std::isfinite(o.keep_piece_share) && o.keep_piece_share >= 0.0))
-        throw InputError("option 'border_snap.keep_piece_share' must be a finite number >= 0");
     if (!(std::isfinite(o.source_tolerance) && o.source_tolerance >= 0.0))
         throw InputError("option 'border_snap.source_tolerance' must be a finite number >= 0");
 }
@@ -74,43 +72,6 @@ std::vector<std::array<double, 3>> crossing_capacities(const Mesh& mesh, const M
     return capacity;
 }
 
-// The pieces of a and b inside the band (connected through band triangles of one label) that
-// have no tied triangle lie wholly inside it; each whose area is at least `share` of its part's
-// (area_a for a piece of a, area_b for one of b)
-// has all its triangles tied (the cut may grow it, not shrink it away). Returns how many.
-int keep_inner_pieces(const std::vector<int>& band, const std::vector<int>& index,
-                      const std::vector<int>& labels,
-                      const std::vector<std::array<int, 3>>& nb, const std::vector<double>& area,
-                      int a, double area_a, double area_b, double share, std::vector<char>& tied,
-                      std::vector<int>& root) {
-    const int n = static_cast<int>(band.size());
-    root.resize(n);
-    for (int i = 0; i < n; ++i) root[i] = i;
-    for (int i = 0; i < n; ++i)
-        for (int k = 0; k < 3; ++k) {
-            const int u = nb[band[i]][k];
-            if (u < 0 || index[u] < 0 || labels[u] != labels[band[i]]) continue;
-            const int x = find_root(root, i), y = find_root(root, index[u]);
-            if (x != y) root[x] = y;
-        }
-    std::map<int, double> piece_area;
-    std::set<int> anchored;
-    for (int i = 0; i < n; ++i) {
-        const int r = find_root(root, i);
-        piece_area[r] += area[band[i]];
-        if (tied[i]) anchored.insert(r);
-    }
-    std::set<int> kept;
-    for (const auto& [r, piece] : piece_area) {
-        const double whole = labels[band[r]] == a ? area_a : area_b;
-        if (!anchored.count(r) && piece >= share * whole) kept.insert(r);
-    }
-    if (!kept.empty())
-        for (int i = 0; i < n; ++i)
-            if (kept.count(find_root(root, i))) tied[i] = 1;
-    return static_cast<int>(kept.size());
-}
-
 }  // namespace
 
 std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
@@ -143,8 +104,7 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
     std::vector<double> dist(nt, -1.0), limit(nt);
     std::vector<char> done(nt, 0);
     std::vector<int> index(nt, -1);
-    std::vector<int> band, piece_root;
-    int pieces_kept = 0;
+    std::vector<int> band;
     for (const auto& [a, b] : pairs) {
         if (only && !only->count({a, b})) continue;
         for (const int t : band) dist[t] = -1.0, done[t] = 0, index[t] = -1;
@@ -239,12 +199,6 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
             if (tied[i]) (labels[t] == a ? tied_a : tied_b) = true;
         }
         if (!tied_a || !tied_b) continue;  // the band covers a part: leave it
-        // A piece of a or b wholly inside the band (none of its triangles tied to its part
-        // outside) could be cut away whole: one of at least keep_piece_share of its part stays.
-        pieces_kept += keep_inner_pieces(band, index, labels, nb, area, a, area_a, area_b,
-                                         options.keep_piece_share, tied, piece_root);
-        for (size_t i = 0; i < band.size(); ++i)
-            if (tied[i]) (labels[band[i]] == a ? g.to_source : g.to_sink)[i] = infinite;
         const std::vector<bool> side = min_cut_source_side(g);
         double switched = 0.0;
         for (size_t i = 0; i < band.size(); ++i) {
@@ -262,7 +216,6 @@ std::vector<int> snap_borders(const Mesh& mesh, const MeshTopology& topology,
     for (int t = 0; t < nt; ++t)
         if (labels[t] != before[t]) moved += area[t];
     report.add_counter("border_snap.pairs", snapped);
-    report.add_counter("border_snap.pieces_kept", pieces_kept);
     report.add_counter("border_snap.moved_area_share", whole > 0 ? moved / whole : 0.0);
     return labels;
 }

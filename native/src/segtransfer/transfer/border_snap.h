@@ -26,11 +26,10 @@ struct BorderSnapOptions {
     double band = 0.5;            //!< a border may move up to this x its radius (its length / 2 pi, at most the smaller part's sqrt(area / pi)) either way
     double convex_factor = 0.1;   //!< a convex edge's angular distance counts this much of a concave one's (Katz and Tal's eta)
     double stay_weight = 1.0;     //!< weight of the cost of moving a triangle from its part (its area x its distance from the border / the band's half-width squared) against the cut's capacities
-    double keep_piece_share = 0.1;  //!< a piece of a part (a connected region, e.g. one of two ears) lying wholly inside a band could be cut away whole: one of at least this share of its part's area is kept as it is (the cut may grow it, not remove it: a thin fin, a ring); smaller stray islands may go; above 1: any piece may go
     double source_tolerance = 1.0;  //!< a pair of parts is snapped on the targets only when snapping the source's own labels moves at most this share of the smaller part's area between the two (the source draws that border at a crease); 1 (the default since stop 36): every pair; lower it to keep borders the source's labeller drew away from creases where the chain puts them
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(BorderSnapOptions, enabled, band, convex_factor,
-                                                stay_weight, keep_piece_share, source_tolerance)
+                                                stay_weight, source_tolerance)
 
 //! A pair of labels (smaller first).
 using LabelPair = std::pair<int, int>;
@@ -41,9 +40,7 @@ void check_border_snap_options(const BorderSnapOptions& options);
 //! The labels (one per triangle of `mesh`, -1 = unlabelled and left alone) with every border
 //! between two labels moved by a minimum cut inside its band (above). The pairs are snapped one
 //! after another in label order, each on the labels the earlier ones left; a pair whose band
-//! leaves no triangle of one of its parts outside it is left as it is, a piece of a part wholly
-//! inside the band is kept as it is when it is at least keep_piece_share of its part (counter
-//! border_snap.pieces_kept), and so is every pair not
+//! leaves no triangle of one of its parts outside it is left as it is, and so is every pair not
 //! in `only` when it is given. `moved`, when given, gets per pair the area moved between its two
 //! parts / the smaller part's area. Counters border_snap.pairs, border_snap.moved_area_share.
 //! Throws InputError for bad options or labels not one per triangle.
