@@ -193,11 +193,10 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
         // Little of the target was explained by the correspondence: the skeleton result must show
         // clearly better parts than the rigid one.
         const PartComparison parts = compare_parts(nearest, skeleton, options, thickness_weight);
-        const std::string fit = std::string(loose ? "loose" : "close") + " (chamfer " +
-                                number(nearest.chamfer) + ")";
         if (parts.better)
-            return {"skeleton", few + ", but the rigid alignment is " + fit +
-                                    " and the skeleton result measures clearly nearer the source (" +
+            return {"skeleton", few + ", but the rigid alignment is " + (loose ? "loose" : "close") +
+                                    " (chamfer " + number(nearest.chamfer) +
+                                    ") and the skeleton result measures clearly nearer the source (" +
                                     parts.why + ")"};
         return {"nearest", few + ", and the skeleton result is not clearly better than the rigid one (" +
                                parts.why + ")"};

@@ -335,13 +335,13 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     std::optional<TargetBody> own;
     if (!body && two)
         body = &own.emplace(target, options.proxy, so.layout_weight > 0, report);
-    // For the piece counts: the target welded (split seams would cut pieces apart) and its edges.
+    // The target welded (split seams would cut its pieces and its surface apart), for the piece
+    // counts (with its edges) and the border snapping.
+    const bool repair = body && two && so.repair_pieces;
     Mesh welded;
+    if (repair || options.border_snap.enabled) welded = welded_mesh(target, options.proxy);
     std::optional<MeshEdges> edges;
-    if (body && two && so.repair_pieces) {
-        welded = welded_mesh(target, options.proxy);
-        edges = build_mesh_edges(welded);
-    }
+    if (repair) edges = build_mesh_edges(welded);
     // A realization's labels, their pieces repaired (with the second opinion; `links`: its
     // target analysis' triangle_links), judged.
     const ProxiedMesh t = make_proxied(target, options.proxy, progress, report);
@@ -374,8 +374,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     auto snapped = [&](SkeletonRun run) {
         if (options.border_snap.enabled) {
             StageTimer timer(report, "border_snap");
-            const Mesh& joined = edges ? welded : (welded = welded_mesh(target, options.proxy));
-            run.labels = snap_borders(joined, build_topology(joined), std::move(run.labels),
+            run.labels = snap_borders(welded, build_topology(welded), std::move(run.labels),
                                       options.border_snap, report, &snap_pairs);
         }
         return run;
@@ -689,10 +688,19 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
         throw InputError("the source has no labelled faces");
-    if (options.border_snap.enabled && options.method != "nearest") {
-        StageTimer snap_timer(report, "border_snap_source");
-        impl_->snap_pairs = source_snap_pairs(welded_mesh(source, options.proxy), tri_labels,
-                                              labels.names, options.border_snap, report);
+    const bool snap = options.border_snap.enabled;
+    const bool count_pieces = options.skeleton_transfer.repair_pieces;
+    if (options.method != "nearest" && (snap || count_pieces)) {
+        // On the source welded (split seams joined): its snapped pairs and its piece counts.
+        const Mesh welded = welded_mesh(source, options.proxy);
+        if (snap) {
+            StageTimer snap_timer(report, "border_snap_source");
+            impl_->snap_pairs =
+                source_snap_pairs(welded, tri_labels, labels.names, options.border_snap, report);
+        }
+        if (count_pieces)
+            impl_->piece_counts = part_piece_counts(welded, build_mesh_edges(welded), tri_labels,
+                                                    options.skeleton_transfer.pieces.min_share);
     }
     {
         Mesh body;
@@ -718,11 +726,6 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     }
     impl_->triangle_labels = tri_labels;
     if (options.method != "nearest") {
-        if (options.skeleton_transfer.repair_pieces) {
-            const Mesh welded = welded_mesh(source, options.proxy);  // split seams joined
-            impl_->piece_counts = part_piece_counts(welded, build_mesh_edges(welded), tri_labels,
-                                                    options.skeleton_transfer.pieces.min_share);
-        }
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
