@@ -9,6 +9,7 @@
 
 #include "segtransfer/core/errors.h"
 #include "segtransfer/correspond/correspond.h"
+#include "segtransfer/correspond/realizations.h"
 #include "segtransfer/mesh/intake.h"
 #include "segtransfer/mesh/io.h"
 
@@ -47,29 +48,47 @@ const std::vector<std::string> kArticulated = {"Human", "FourLeg", "Ant",     "T
                                                "Armadillo", "Bird", "Fish", "Octopus",
                                                "Hand",  "Plier",   "Airplane", "Chair"};
 
+// A mesh file read and analysed on each of correspond.match_draws draws.
+struct Drawn {
+    Mesh mesh;
+    std::vector<SurfaceSkeleton> draws;
+};
+
+Drawn analyse_file(const std::string& path, const TransferOptions& o, const Progress& progress,
+                   Report& report) {
+    Drawn d;
+    d.mesh = load_mesh(path, o.intake, report);
+    d.draws = analyse_draws(d.mesh, o.analysis, o.skeleton, o.correspond.match_draws, progress, report);
+    return d;
+}
+
 void run_pair(const MatchArgs& a) {
     const TransferOptions o = resolve_options(a.preset, a.sets, "", -1);
     Report report;
     const Progress progress(terminal_progress("match"), nullptr);
-    const Skeletonised s = skeletonise(a.source, o, progress, report);
-    const Skeletonised t = skeletonise(a.target, o, progress, report);
-    const Correspondence c = match_skeletons(s.skeleton, s.functions, t.skeleton, t.functions,
-                                             o.correspond, progress, report);
-    nlohmann::json j = correspondence_to_json(s.skeleton, t.skeleton, c);
+    const Drawn s = analyse_file(a.source, o, progress, report);
+    const Drawn t = analyse_file(a.target, o, progress, report);
+    const RealizationsMatch m = match_realizations(s.mesh, s.draws, t.mesh, t.draws, o.correspond,
+                                                   progress, report);
+    const MatchRealization& kept = m.kept();
+    const Correspondence& c = kept.correspondence;
+    nlohmann::json j = correspondence_to_json(s.draws[kept.pairing.source].skeleton,
+                                              t.draws[kept.pairing.target].skeleton, c);
     j["report"] = report.to_json();
     write_text_file_atomic(a.out, j.dump(1) + "\n");
     if (!a.picture.empty()) render_picture(a.out, a.picture, {&s.mesh, &t.mesh});
     std::printf("%zu key node pairs, %zu link pairs, unmatched links %zu source / %zu target, "
-                "%d tree nodes, %.1f ms%s -> %s\n",
+                "%d tree nodes, %.1f ms; realization '%s' of %zu (consensus %.3f) -> %s\n",
                 c.key_pairs.size(), c.link_pairs.size(), c.unmatched_source_links.size(),
                 c.unmatched_target_links.size(), c.tree_nodes_explored, 1000.0 * c.seconds,
-                c.stopped_early ? " (stopped early)" : "", a.out.c_str());
+                kept.pairing.name.c_str(), m.realizations.size(), kept.consensus, a.out.c_str());
+    if (c.stopped_early) std::printf("the search stopped early (a bound was hit)\n");
 }
 
 struct SkeletonModel {
     int id = 0;
-    Skeletonised s;
-    std::vector<int> node_labels;  // per skeleton node, category-wide label values
+    Drawn d;
+    std::vector<std::vector<int>> node_labels;  // per draw, per skeleton node, category-wide label values
 };
 
 SkeletonModel load_skeleton_model(const fs::path& psb, const std::string& category, int id,
@@ -77,9 +96,9 @@ SkeletonModel load_skeleton_model(const fs::path& psb, const std::string& catego
     SkeletonModel m;
     m.id = id;
     Report report;
-    m.s = skeletonise((psb / "off" / (std::to_string(id) + ".off")).string(), o, Progress(), report);
+    m.d = analyse_file((psb / "off" / (std::to_string(id) + ".off")).string(), o, Progress(), report);
     const fs::path lp = psb / "labels" / category / (std::to_string(id) + "_labels.txt");
-    const Labels l = read_labels_file(lp.string(), m.s.mesh.polygon_count);
+    const Labels l = read_labels_file(lp.string(), m.d.mesh.polygon_count);
     std::vector<int> ids(l.ids.size(), -1);
     for (size_t f = 0; f < l.ids.size(); ++f) {
         if (l.ids[f] < 0) continue;
@@ -87,8 +106,9 @@ SkeletonModel load_skeleton_model(const fs::path& psb, const std::string& catego
         auto it = names.emplace(name, static_cast<int>(names.size())).first;
         ids[f] = it->second;
     }
-    m.node_labels =
-        majority_node_labels(m.s.skeleton, m.s.mesh, triangle_labels_from_polygons(m.s.mesh, ids));
+    const std::vector<int> triangle_labels = triangle_labels_from_polygons(m.d.mesh, ids);
+    for (const SurfaceSkeleton& draw : m.d.draws)
+        m.node_labels.push_back(majority_node_labels(draw.skeleton, m.d.mesh, triangle_labels));
     return m;
 }
 
@@ -96,7 +116,8 @@ struct MatchRow {
     std::string category;
     int pairs = 0;
     double agreement = 0, agreement_min = 1, matched = 0, tree = 0, tree_max = 0, ms = 0,
-           ms_max = 0;
+           ms_max = 0, ms_one = 0, agreement_first = 0;
+    int not_first = 0;
     int stopped = 0;
 };
 
@@ -113,9 +134,11 @@ void run_psb(const MatchArgs& a) {
     }
     std::ostringstream tsv;
     tsv << "category\tpairs\tagreement\tagreement_min\tmatched_fraction\ttree_nodes\ttree_nodes_max"
-           "\tms_per_pair\tms_max\tstopped_early\n";
-    std::printf("%-10s %5s %9s %8s %8s %6s %6s %8s %8s\n", "category", "pairs", "agreement",
-                "min", "matched", "tree", "max", "ms/pair", "ms max");
+           "\tms_per_pair\tms_max\tstopped_early\tms_per_correspondence\tagreement_first"
+           "\tnot_first\n";
+    std::printf("%-10s %5s %9s %8s %8s %6s %6s %8s %8s %8s %9s %6s\n", "category", "pairs",
+                "agreement", "min", "matched", "tree", "max", "ms/pair", "ms max", "ms/corr",
+                "first", "other");
     std::vector<MatchRow> rows;
     for (const std::string& category : categories) {
         std::vector<int> ids = psb_category_ids(psb, category);
@@ -135,13 +158,17 @@ void run_psb(const MatchArgs& a) {
             }
             Report report;
             const auto t0 = std::chrono::steady_clock::now();
-            const Correspondence c = match_skeletons(source.s.skeleton, source.s.functions,
-                                                     target.s.skeleton, target.s.functions,
-                                                     o.correspond, Progress(), report);
+            const RealizationsMatch m = match_realizations(source.d.mesh, source.d.draws,
+                                                           target.d.mesh, target.d.draws,
+                                                           o.correspond, Progress(), report);
             const double ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-            const CorrespondenceScore sc = score_correspondence(
-                source.s.skeleton, target.s.skeleton, c, source.node_labels, target.node_labels);
+            const MatchRealization& kept = m.kept();
+            const Correspondence& c = kept.correspondence;
+            const int sd = kept.pairing.source, td = kept.pairing.target;
+            const CorrespondenceScore sc =
+                score_correspondence(source.d.draws[sd].skeleton, target.d.draws[td].skeleton, c,
+                                     source.node_labels[sd], target.node_labels[td]);
             ++r.pairs;
             r.agreement += sc.agreement;
             r.agreement_min = std::min(r.agreement_min, sc.agreement);
@@ -151,26 +178,40 @@ void run_psb(const MatchArgs& a) {
             r.ms += ms;
             r.ms_max = std::max(r.ms_max, ms);
             r.stopped += c.stopped_early;
+            double one = 0.0;
+            for (const MatchRealization& x : m.realizations) one += 1000.0 * x.correspondence.seconds;
+            r.ms_one += one / static_cast<double>(m.realizations.size());
+            const MatchRealization& first = m.realizations.front();
+            r.agreement_first +=
+                score_correspondence(source.d.draws[first.pairing.source].skeleton,
+                                     target.d.draws[first.pairing.target].skeleton, first.correspondence,
+                                     source.node_labels[first.pairing.source],
+                                     target.node_labels[first.pairing.target])
+                    .agreement;
+            r.not_first += m.chosen != 0;
         }
         if (r.pairs == 0) continue;
         const double n = r.pairs;
-        r.agreement /= n, r.matched /= n, r.tree /= n, r.ms /= n;
-        std::printf("%-10s %5d %9.3f %8.3f %8.3f %6.1f %6.0f %8.2f %8.2f\n", category.c_str(),
-                    r.pairs, r.agreement, r.agreement_min, r.matched, r.tree, r.tree_max, r.ms,
-                    r.ms_max);
+        r.agreement /= n, r.matched /= n, r.tree /= n, r.ms /= n, r.ms_one /= n, r.agreement_first /= n;
+        std::printf("%-10s %5d %9.3f %8.3f %8.3f %6.1f %6.0f %8.2f %8.2f %8.2f %9.3f %6d\n",
+                    category.c_str(), r.pairs, r.agreement, r.agreement_min, r.matched, r.tree,
+                    r.tree_max, r.ms, r.ms_max, r.ms_one, r.agreement_first, r.not_first);
         std::fflush(stdout);
         tsv << category << '\t' << r.pairs << '\t' << r.agreement << '\t' << r.agreement_min << '\t'
             << r.matched << '\t' << r.tree << '\t' << r.tree_max << '\t' << r.ms << '\t' << r.ms_max
-            << '\t' << r.stopped << '\n';
+            << '\t' << r.stopped << '\t' << r.ms_one << '\t' << r.agreement_first << '\t'
+            << r.not_first << '\n';
         rows.push_back(r);
     }
-    double sum = 0;
+    double sum = 0, sum_first = 0;
     int count = 0;
     for (const MatchRow& r : rows)
         if (std::find(kArticulated.begin(), kArticulated.end(), r.category) != kArticulated.end())
-            sum += r.agreement, ++count;
+            sum += r.agreement, sum_first += r.agreement_first, ++count;
     if (count > 0) {
-        std::printf("mean agreement over the %d articulated categories: %.3f\n", count, sum / count);
+        std::printf("mean agreement over the %d articulated categories: %.3f (the first realization "
+                    "alone: %.3f)\n",
+                    count, sum / count, sum_first / count);
         tsv << "# mean agreement over " << count << " articulated categories\t" << sum / count << "\n";
     }
     if (!a.out.empty()) write_text_file_atomic(a.out, tsv.str());

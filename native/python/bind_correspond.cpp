@@ -4,6 +4,7 @@
 
 #include "segtransfer/core/options.h"
 #include "segtransfer/correspond/correspond.h"
+#include "segtransfer/correspond/realizations.h"
 #include "segtransfer/skeleton/skeleton.h"
 
 namespace py = pybind11;
@@ -35,13 +36,21 @@ SurfaceSkeleton skeletonise(const Mesh& mesh, const StageOptions& o, Report& rep
     return analyse_and_extract(mesh, o.analysis, o.skeleton, Progress(), report);
 }
 
+// The `segtransfer match` result: every draw of both meshes analysed, the realizations
+// matched, the one the others agree with most kept (realizations.h); `s` and `t` get the kept
+// realization's analyses.
 nlohmann::json match_json(const Mesh& source, const Mesh& target, const StageOptions& o,
                           SurfaceSkeleton& s, SurfaceSkeleton& t, Correspondence& c) {
     Report report;
-    s = skeletonise(source, o, report);
-    t = skeletonise(target, o, report);
-    c = match_skeletons(s.skeleton, s.functions, t.skeleton, t.functions, o.correspond, Progress(),
-                        report);
+    std::vector<SurfaceSkeleton> sd =
+        analyse_draws(source, o.analysis, o.skeleton, o.correspond.match_draws, Progress(), report);
+    std::vector<SurfaceSkeleton> td =
+        analyse_draws(target, o.analysis, o.skeleton, o.correspond.match_draws, Progress(), report);
+    RealizationsMatch m = match_realizations(source, sd, target, td, o.correspond, Progress(), report);
+    MatchRealization& kept = m.realizations[m.chosen];
+    s = std::move(sd[kept.pairing.source]);
+    t = std::move(td[kept.pairing.target]);
+    c = std::move(kept.correspondence);
     nlohmann::json j = correspondence_to_json(s.skeleton, t.skeleton, c);
     j["report"] = report.to_json();
     return j;

@@ -21,7 +21,7 @@ segtransfer_stage(eval DEPS segtransfer_mesh)
 segtransfer_stage(align DEPS segtransfer_mesh PRIVATE_DEPS nanoflann::nanoflann embree TBB::tbb)
 segtransfer_stage(analysis DEPS segtransfer_mesh PRIVATE_DEPS TBB::tbb nanoflann::nanoflann)
 segtransfer_stage(skeleton DEPS segtransfer_analysis PRIVATE_DEPS TBB::tbb nanoflann::nanoflann)
-segtransfer_stage(correspond DEPS segtransfer_skeleton)
+segtransfer_stage(correspond DEPS segtransfer_skeleton PRIVATE_DEPS TBB::tbb)
 segtransfer_stage(proxy DEPS segtransfer_mesh PRIVATE_DEPS segtransfer_analysis segtransfer_align
                   OpenVDB::openvdb TBB::tbb)
 segtransfer_stage(transfer DEPS segtransfer_correspond segtransfer_align segtransfer_eval

@@ -34,6 +34,18 @@ def test_match_returns_pairs_costs_and_tree_nodes():
     assert all(len(p) == 2 for p in m["node_pairs"])
 
 
+def test_match_keeps_the_realization_the_others_agree_with():
+    a, b = _mesh(), _mesh(scale=1.3)
+    d = segtransfer.match(a, b)["report"]["data"]["match_realizations"]
+    assert len(d["names"]) == 8 and len(d["consensus"]) == 8
+    assert d["chosen"] in d["names"]
+    assert d["consensus"][d["names"].index(d["chosen"])] == max(d["consensus"])
+    one = segtransfer.match(a, b, {"correspond": {"match_draws": 1}})["report"]["data"]
+    assert one["match_realizations"]["names"] == ["first"]
+    with pytest.raises(segtransfer.InputError, match="match_draws"):
+        segtransfer.match(a, b, {"correspond": {"match_draws": 7}})
+
+
 def test_bad_options_name_the_key():
     with pytest.raises(segtransfer.InputError, match="correspond.nope"):
         segtransfer.match(_mesh(), _mesh(), {"correspond": {"nope": 1}})

@@ -15,6 +15,25 @@
 
 namespace segtransfer::test {
 
+//! Issue 11's generated pairs: the source of `body` (8k faces, fine part names) and its target
+//! variant v of 4: pose 0.5, pose 1.0, proportion 0.6, 12k faces (each its own seed).
+inline fixtures::ShapeParams shapes_source(fixtures::Body body) {
+    fixtures::ShapeParams base;
+    base.fine_names = true;
+    base.target_faces = 8000;
+    base.body = body;
+    return base;
+}
+inline fixtures::ShapeParams shapes_variant(const fixtures::ShapeParams& base, int v) {
+    fixtures::ShapeParams p = base;
+    p.seed = 21 + v;
+    if (v == 0) p.pose = 0.5;
+    if (v == 1) p.pose = 1.0;
+    if (v == 2) p.proportion = 0.6;
+    if (v == 3) p.target_faces = 12000;
+    return p;
+}
+
 //! A generated shape with its analysis and skeleton.
 struct Prepared {
     fixtures::Shape shape;

@@ -319,18 +319,11 @@ TEST(Correspond, JsonHasBothSkeletonsPairsAndCosts) {
 TEST(CorrespondShapes, LinksOverPoseProportionAndResolution) {
     int links = 0, right = 0, swaps = 0;
     for (int body = 0; body < 2; ++body) {
-        fixtures::ShapeParams base;
-        base.fine_names = true;
-        base.target_faces = 8000;
-        base.body = body ? fixtures::Body::Quadruped : fixtures::Body::Biped;
+        const fixtures::ShapeParams base =
+            test::shapes_source(body ? fixtures::Body::Quadruped : fixtures::Body::Biped);
         const test::Prepared src = test::prepare(base);
         for (int v = 0; v < 4; ++v) {
-            fixtures::ShapeParams p = base;
-            p.seed = 21 + v;
-            if (v == 0) p.pose = 0.5;
-            if (v == 1) p.pose = 1.0;
-            if (v == 2) p.proportion = 0.6;
-            if (v == 3) p.target_faces = 12000;
+            const fixtures::ShapeParams p = test::shapes_variant(base, v);
             const test::Prepared tgt = test::prepare(p);
             Report report;
             const Correspondence c = match_skeletons(src.skeleton, src.functions, tgt.skeleton,

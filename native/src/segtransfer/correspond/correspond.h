@@ -42,6 +42,9 @@ struct CorrespondOptions {
     double cost_floor = 1e-6;         //!< normalised costs below this count as this in the leaf product (eq. 4.7)
     double cluster_violation = 3.0;   //!< where the two sides' link clusters have different sizes (a limb whose descriptor left its group: a wing cut short), link correspondences that break the clusters are compared too, at (1 + this) x their cost; 0: only cluster-respecting ones, all when none, as the thesis (4.3.2) (ours)
     bool pair_cluster_links = true;   //!< a cluster pair whose two clusters each hold one link (a torso stub between two junctions) pairs those links too, in the direction the pair's matched links give; false: unmatched, as the thesis (4.3.3) (ours)
+    int match_draws = 4;              //!< `match` and the Python module's match only (the transfer's are skeleton_transfer.draws): analyses per mesh (two vertex numberings per MSP spacing, realizations.h), 1..6; 1 = the one analysis as before stop 37 (ours)
+    bool match_cross_realizations = true;  //!< `match` only: also match each draw with the other numbering's of its spacing (realization_pairings) (ours)
+    double consensus_distance = 0.05;  //!< `match` only: two realizations agree on a target vertex when they carry it within this x the source's bounding-box diagonal; the one the others agree with most is kept (ours)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k, t_d, t_r, epsilon,
                                                 cluster_threshold, link_vector_radius,
@@ -51,7 +54,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(CorrespondOptions, t_in, t_n, k,
                                                 max_seconds, max_link_assignments,
                                                 max_exhaustive_assignments, agd_along_links, radius_along_links,
                                                 max_length_ratio, spur_length, cost_floor, cluster_violation,
-                                                pair_cluster_links)
+                                                pair_cluster_links, match_draws, match_cross_realizations,
+                                                consensus_distance)
 
 //! A matched pair of key nodes (junctions, terminals, loop ends). Either side may be a cluster
 //! of close junctions taken as one virtual node (4.3.3): its members correspond many-to-many and

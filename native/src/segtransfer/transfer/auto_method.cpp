@@ -233,23 +233,6 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                             number(areas) + " from the source's" + nearest_realization + ")"};
 }
 
-std::vector<RealizationPairing> realization_pairings(int draws, bool cross) {
-    if (draws < 1 || draws > 6)
-        throw InputError("realization_pairings: draws must be in 1..6, got " + std::to_string(draws));
-    static const char* const kOrdinal[] = {"first", "second", "third", "fourth", "fifth", "sixth"};
-    std::vector<RealizationPairing> out;
-    for (int a = 0; a < draws; a += 2) {
-        const int b = a + 1;
-        out.push_back({a, a, kOrdinal[a]});
-        if (b < draws) out.push_back({b, b, kOrdinal[b]});
-        if (b < draws && cross) {
-            out.push_back({a, b, std::string(kOrdinal[a]) + " source, " + kOrdinal[b] + " target"});
-            out.push_back({b, a, std::string(kOrdinal[b]) + " source, " + kOrdinal[a] + " target"});
-        }
-    }
-    return out;
-}
-
 double matched_share_of(const nlohmann::json& skeleton_transfer) {
     const double nodes = skeleton_transfer.value("target_nodes", 0.0);
     return nodes > 0 ? skeleton_transfer.value("target_nodes_matched", 0.0) / nodes : -1.0;

@@ -8,6 +8,7 @@
 
 #include "segtransfer/core/mesh.h"
 #include "segtransfer/core/report.h"
+#include "segtransfer/correspond/realizations.h"
 
 #include <nlohmann/json.hpp>
 
@@ -129,18 +130,7 @@ double matched_share_of(const nlohmann::json& skeleton_transfer);
 //! has none or it is not a finite number (no vertex was carried).
 double anchored_residual_of(const nlohmann::json& skeleton_transfer);
 
-//! Which analyses one realization of the second opinion matches: the source's and the
-//! target's draw (skeleton_transfer.draws), and its name in the report.
-struct RealizationPairing {
-    int source = 0, target = 0;
-    std::string name;  //!< "first", "second", "first source, second target", ...
-};
-
-//! The realizations of `draws` analyses per mesh: for each spacing (draws 2s and 2s + 1) each
-//! of its draws matched with itself, then, with `cross`, each with the other (an odd last
-//! draw only with itself). Two draws give "first", "second", "first source, second target",
-//! "second source, first target". Throws InputError unless 1 <= draws <= 6.
-std::vector<RealizationPairing> realization_pairings(int draws, bool cross);
+// RealizationPairing and realization_pairings: correspond/realizations.h (shared with `match`).
 
 //! One realization of the skeleton chain (skeleton_transfer.second_opinion), as recorded.
 struct RealizationRecord {

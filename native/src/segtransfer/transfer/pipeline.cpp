@@ -138,17 +138,6 @@ nlohmann::json load_preset(const std::string& name_or_path) {
 
 namespace {
 
-// Runs analyse(k) for the draws 0..draws-1 of the second opinion (PreparedSource::Impl::
-// analysis_options): the first draw of each numbering (0 and 1) at once, then the later draws
-// at once, so that each of those can reuse the analysis of the first draw of its numbering
-// (k % 2: same numbering, another MSP spacing) for what does not depend on the MSP.
-template <class Analyse>
-void analyse_draws(int draws, const Analyse& analyse) {
-    const int first = std::min(draws, 2);
-    tbb::parallel_for(0, first, [&](int k) { analyse(k); });
-    if (draws > first) tbb::parallel_for(first, draws, [&](int k) { analyse(k); });
-}
-
 // Progress of a sub-task mapped onto [from, to] of the caller's.
 Progress sub_progress(const Progress& progress, double from, double to) {
     return Progress(
@@ -278,14 +267,9 @@ struct PreparedSource::Impl {
     int draw_count() const {
         return options.skeleton_transfer.second_opinion ? options.skeleton_transfer.draws : 1;
     }
-    // analysis options of draw k: the other vertex numbering (canonical_order flipped) when k
-    // is odd, the MSP traced k / 2 hops more widely spaced (so draw k differs from draw k % 2
-    // in the MSP spacing only, which analyse_draws relies on)
+    // analysis options of draw k (draw_analysis_options, correspond/realizations.h)
     AnalysisOptions analysis_options(int k) const {
-        AnalysisOptions analysis = options.analysis;
-        if (k % 2 == 1) analysis.canonical_order = !analysis.canonical_order;
-        analysis.msp_skip_hops_offset += k / 2;
-        return analysis;
+        return draw_analysis_options(options.analysis, k);
     }
     // Part areas and thicknesses of per-triangle labels of a target, against the source's.
     RealizationScore judge(const TargetBody& body, const std::vector<int>& labels) const {
@@ -397,7 +381,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     std::vector<Analysis> analyses(draws);
     const Progress analysing = sub_progress(progress, 0.0, 0.9);
     MeanProgress analysis_progress(analysing, draws);
-    analyse_draws(draws, [&](int k) {
+    for_each_draw(draws, [&](int k) {
         const bool reuse = k >= 2 && !analyses[k % 2].error;
         try {
             analyses[k].mesh = analyse_and_extract(
@@ -735,7 +719,7 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         impl_->analysed.resize(draws);
         impl_->node_labels.resize(draws);
         std::vector<Report> reports(draws);
-        analyse_draws(draws, [&](int k) {
+        for_each_draw(draws, [&](int k) {
             AnalysedMesh& a = impl_->analysed[k];
             a = analyse_and_extract(working, impl_->analysis_options(k), options.skeleton,
                                     Progress(), k == 0 ? report : reports[k],
