@@ -393,7 +393,7 @@ int complete_extremities(Work& w, const Mesh& mesh, const SurfaceFunctions& f, d
 // gives each mesh vertex of the chain's inner nodes to the new node nearest to its shrunk point;
 // the vertices of an end node may move to the nearest of the first nodes of its chains. This
 // makes the node density independent of how the contraction happened to end.
-void resample_chains(Work& w, double spacing) {
+void resample_chains(Work& w, double spacing, int hand_over, bool terminals_hand_over) {
     const auto chains = build_chains(w);
     const std::vector<Vec3>& q = *w.shrunk;
     std::vector<std::vector<int>> rebuilt;
@@ -447,13 +447,15 @@ void resample_chains(Work& w, double spacing) {
     // End nodes may hand vertices to the first few nodes of their chains.
     std::vector<std::vector<int>> near(w.size());
     for (const auto& nodes : rebuilt) {
-        const size_t reach = std::min<size_t>(3, nodes.size() - 1);
+        // hand_over 0: every inner node of the chain (the other end keeps its own)
+        const size_t whole = nodes.size() > 2 ? nodes.size() - 2 : nodes.size() - 1;
+        const size_t reach = hand_over > 0 ? std::min<size_t>(hand_over, nodes.size() - 1) : whole;
         for (size_t i = 1; i <= reach; ++i) near[nodes.front()].push_back(nodes[i]);
         for (size_t i = 1; i <= reach; ++i) near[nodes.back()].push_back(nodes[nodes.size() - 1 - i]);
     }
     for (int e = 0; e < static_cast<int>(near.size()); ++e) {
         // Terminals keep theirs: the tip vertices are what a terminal stands for.
-        if (near[e].empty() || !w.alive[e] || w.degree(e) == 1) continue;
+        if (near[e].empty() || !w.alive[e] || (w.degree(e) == 1 && !terminals_hand_over)) continue;
         std::vector<int> keep;
         for (int v : w.g.owned[e]) {
             int best = e;
@@ -585,7 +587,8 @@ Skeleton extract_in_order(const Mesh& mesh, const SurfaceFunctions& f, const Ske
             const int added = complete_extremities(w, mesh, f, options.extremity_reach);
             report.set_counter("skeleton.extremity_terminals_added", added);
         }
-        resample_chains(w, options.node_spacing * f.topology.bbox_diagonal);
+        resample_chains(w, options.node_spacing * f.topology.bbox_diagonal, options.hand_over,
+                        options.terminals_hand_over);
         smooth_chains(w, options.link_smoothing_iterations);
         s = finish(w, nv);
     }

@@ -24,11 +24,14 @@ struct SkeletonOptions {
     int link_smoothing_iterations = 4;   //!< Laplacian passes (weight 1/2) over the inner nodes of each link
     double extremity_reach = 1.2;        //!< an AGD extremity farther than this x the radius of its (non-terminal) node gets a terminal of its own; 0 = off
     double loop_min_perimeter = 3.0;     //!< a loop shorter than this x 2 pi x its mean radius is contraction noise and is cut
+    int hand_over = 3;                   //!< after resampling, a junction may hand its vertices to this many nodes of each of its chains (the nearest by shrunk point); 0 = every inner node of the chain
+    bool terminals_hand_over = false;    //!< terminals may hand theirs over too (false: a terminal keeps every vertex it collapsed)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonOptions, shrink_smoothing_iterations, shape_weight,
                                                 sampling_weight, node_spacing, prune_protrusion,
                                                 prune_rounds, link_smoothing_iterations,
-                                                extremity_reach, loop_min_perimeter)
+                                                extremity_reach, loop_min_perimeter, hand_over,
+                                                terminals_hand_over)
 
 //! A skeleton node: a point inside the solid with the mesh vertices it stands for.
 struct SkeletonNode {
