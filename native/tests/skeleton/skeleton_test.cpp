@@ -300,3 +300,33 @@ TEST(Skeleton, AnalysingAndExtractingTogetherCanBeCancelled) {
                  CancelledError);
     EXPECT_GT(calls, 0);
 }
+
+// Step 7's hand-over (docs/stages/skeleton.md, "Nodes that own no vertex"): by default a
+// terminal keeps every vertex the contraction gave it and a junction hands its vertices to
+// three nodes of each link; with hand_over 0 and terminals_hand_over, the ends hand theirs to
+// any inner node of their links nearer to them, so fewer nodes own nothing, every vertex still
+// has one owner, and the topology is the same.
+TEST(Skeleton, HandingOverEveryLinksVerticesLeavesFewerNodesWithout) {
+    fixtures::ShapeParams p;
+    p.target_faces = 4000;
+    p.pose = 0.4;
+    const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
+    SkeletonOptions all;
+    all.hand_over = 0;
+    all.terminals_hand_over = true;
+    const Result a = run(m), b = run(m, all);
+    auto empty = [](const Skeleton& s) {
+        int n = 0;
+        for (const auto& node : s.nodes) n += node.vertices.empty();
+        return n;
+    };
+    EXPECT_GT(empty(a.s), 0);
+    EXPECT_LT(empty(b.s), empty(a.s) / 2);
+    const test::SkeletonSummary sa = test::summarise(a.s), sb = test::summarise(b.s);
+    EXPECT_EQ(sa.terminals, sb.terminals);
+    EXPECT_EQ(sa.junctions, sb.junctions);
+    std::vector<int> owner(m.vertex_count(), 0);
+    for (const auto& node : b.s.nodes)
+        for (int v : node.vertices) ++owner[v];
+    EXPECT_EQ(std::count(owner.begin(), owner.end(), 1), m.vertex_count());
+}
