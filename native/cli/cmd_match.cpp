@@ -41,6 +41,7 @@ struct MatchArgs {
     std::string psb;
     std::vector<std::string> categories;
     int limit = 0;
+    std::string details;
 };
 
 // The 12 categories the thesis' method is meant for (issue 11's goal).
@@ -140,6 +141,7 @@ void run_psb(const MatchArgs& a) {
                 "agreement", "min", "matched", "tree", "max", "ms/pair", "ms max", "ms/corr",
                 "first", "other");
     std::vector<MatchRow> rows;
+    nlohmann::json details = nlohmann::json::array();
     for (const std::string& category : categories) {
         std::vector<int> ids = psb_category_ids(psb, category);
         if (ids.size() < 2) continue;
@@ -189,6 +191,25 @@ void run_psb(const MatchArgs& a) {
                                      target.node_labels[first.pairing.target])
                     .agreement;
             r.not_first += m.chosen != 0;
+            if (!a.details.empty()) {
+                nlohmann::json per = nlohmann::json::array();
+                for (const MatchRealization& x : m.realizations)
+                    per.push_back(
+                        {{"name", x.pairing.name},
+                         {"consensus", x.consensus},
+                         {"log10_leaf_cost", x.correspondence.log10_leaf_cost},
+                         {"agreement", score_correspondence(source.d.draws[x.pairing.source].skeleton,
+                                                            target.d.draws[x.pairing.target].skeleton,
+                                                            x.correspondence,
+                                                            source.node_labels[x.pairing.source],
+                                                            target.node_labels[x.pairing.target])
+                                           .agreement}});
+                details.push_back({{"category", category},
+                                   {"source", ids[0]},
+                                   {"target", ids[i]},
+                                   {"chosen", m.chosen},
+                                   {"realizations", per}});
+            }
         }
         if (r.pairs == 0) continue;
         const double n = r.pairs;
@@ -215,6 +236,7 @@ void run_psb(const MatchArgs& a) {
         tsv << "# mean agreement over " << count << " articulated categories\t" << sum / count << "\n";
     }
     if (!a.out.empty()) write_text_file_atomic(a.out, tsv.str());
+    if (!a.details.empty()) write_text_file_atomic(a.details, details.dump(1) + "\n");
 }
 
 }  // namespace
@@ -239,6 +261,9 @@ void add_match_command(CLI::App& app) {
                     "Benchmark mode: the unpacked benchmark folder (off/, labels/)");
     cmd->add_option("--categories", args->categories, "Benchmark mode: only these categories");
     cmd->add_option("--limit", args->limit, "Benchmark mode: at most this many targets per category");
+    cmd->add_option("--details", args->details,
+                    "Benchmark mode: also write every pair's realizations (consensus, log10 leaf "
+                    "cost, label agreement, which was kept) as JSON");
     cmd->callback([args] {
         if (!args->psb.empty()) {
             run_psb(*args);

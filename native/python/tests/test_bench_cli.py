@@ -59,3 +59,24 @@ def test_defect_out_needs_a_defect_and_a_folder(cli, tmp_path):
     run = subprocess.run([cli, "bench", "--psb", str(psb), "--defect", "hole", "--defect-out",
                           str(tmp_path / "missing")], capture_output=True, text=True, timeout=60)
     assert run.returncode != 0 and "missing" in run.stderr
+
+
+def test_match_benchmark_scores_the_kept_realization_and_writes_the_details(cli, tmp_path):
+    psb = make_psb(tmp_path / "psb")
+    run = subprocess.run([cli, "match", "--psb", str(psb), "--out", str(tmp_path / "m.tsv"),
+                          "--details", str(tmp_path / "d.json")],
+                         capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    header, row = (tmp_path / "m.tsv").read_text().splitlines()[:2]
+    cells = dict(zip(header.split("\t"), row.split("\t")))
+    assert cells["category"] == "Blob" and cells["pairs"] == "1"
+    assert {"ms_per_correspondence", "agreement_first", "not_first"} <= set(cells)
+    (pair,) = json.loads((tmp_path / "d.json").read_text())
+    assert (pair["source"], pair["target"]) == (1, 2)
+    realizations = pair["realizations"]
+    assert len(realizations) == 8
+    consensus = [r["consensus"] for r in realizations]
+    assert consensus[pair["chosen"]] == max(consensus)
+    # The table's two agreements are the kept and the first realization's.
+    assert abs(float(cells["agreement"]) - realizations[pair["chosen"]]["agreement"]) < 1e-4
+    assert abs(float(cells["agreement_first"]) - realizations[0]["agreement"]) < 1e-4
