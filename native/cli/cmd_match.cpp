@@ -165,12 +165,16 @@ void run_psb(const MatchArgs& a) {
                                                            o.correspond, Progress(), report);
             const double ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            // A realization scored on its own draws' skeletons and node labels.
+            auto score_of = [&](const MatchRealization& x) {
+                const int sd = x.pairing.source, td = x.pairing.target;
+                return score_correspondence(source.d.draws[sd].skeleton, target.d.draws[td].skeleton,
+                                            x.correspondence, source.node_labels[sd],
+                                            target.node_labels[td]);
+            };
             const MatchRealization& kept = m.kept();
             const Correspondence& c = kept.correspondence;
-            const int sd = kept.pairing.source, td = kept.pairing.target;
-            const CorrespondenceScore sc =
-                score_correspondence(source.d.draws[sd].skeleton, target.d.draws[td].skeleton, c,
-                                     source.node_labels[sd], target.node_labels[td]);
+            const CorrespondenceScore sc = score_of(kept);
             ++r.pairs;
             r.agreement += sc.agreement;
             r.agreement_min = std::min(r.agreement_min, sc.agreement);
@@ -183,13 +187,7 @@ void run_psb(const MatchArgs& a) {
             double one = 0.0;
             for (const MatchRealization& x : m.realizations) one += 1000.0 * x.correspondence.seconds;
             r.ms_one += one / static_cast<double>(m.realizations.size());
-            const MatchRealization& first = m.realizations.front();
-            r.agreement_first +=
-                score_correspondence(source.d.draws[first.pairing.source].skeleton,
-                                     target.d.draws[first.pairing.target].skeleton, first.correspondence,
-                                     source.node_labels[first.pairing.source],
-                                     target.node_labels[first.pairing.target])
-                    .agreement;
+            r.agreement_first += score_of(m.realizations.front()).agreement;
             r.not_first += m.chosen != 0;
             if (!a.details.empty()) {
                 nlohmann::json per = nlohmann::json::array();
@@ -198,12 +196,7 @@ void run_psb(const MatchArgs& a) {
                         {{"name", x.pairing.name},
                          {"consensus", x.consensus},
                          {"log10_leaf_cost", x.correspondence.log10_leaf_cost},
-                         {"agreement", score_correspondence(source.d.draws[x.pairing.source].skeleton,
-                                                            target.d.draws[x.pairing.target].skeleton,
-                                                            x.correspondence,
-                                                            source.node_labels[x.pairing.source],
-                                                            target.node_labels[x.pairing.target])
-                                           .agreement}});
+                         {"agreement", score_of(x).agreement}});
                 details.push_back({{"category", category},
                                    {"source", ids[0]},
                                    {"target", ids[i]},

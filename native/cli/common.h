@@ -42,7 +42,8 @@ ProgressCallback terminal_progress(const std::string& prefix);
 //! The model ids of a category of the unpacked benchmark (from labels/<category>/), ascending.
 std::vector<int> psb_category_ids(const std::filesystem::path& psb, const std::string& category);
 
-//! A mesh file read, analysed and skeletonised (the `skeleton` and `match` verbs).
+//! A mesh file read, analysed and skeletonised once (the `skeleton` verb; `match` analyses each
+//! mesh on several draws, correspond/realizations.h).
 struct Skeletonised {
     Mesh mesh;
     SurfaceFunctions functions;
