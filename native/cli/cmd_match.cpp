@@ -49,7 +49,8 @@ const std::vector<std::string> kArticulated = {"Human", "FourLeg", "Ant",     "T
                                                "Armadillo", "Bird", "Fish", "Octopus",
                                                "Hand",  "Plier",   "Airplane", "Chair"};
 
-// A mesh file read and analysed on each of correspond.match_draws draws.
+// A benchmark mesh read and analysed on each of correspond.match_draws draws (the source once
+// for all its category's targets).
 struct Drawn {
     Mesh mesh;
     std::vector<SurfaceSkeleton> draws;
@@ -67,22 +68,22 @@ void run_pair(const MatchArgs& a) {
     const TransferOptions o = resolve_options(a.preset, a.sets, "", -1);
     Report report;
     const Progress progress(terminal_progress("match"), nullptr);
-    const Drawn s = analyse_file(a.source, o, progress, report);
-    const Drawn t = analyse_file(a.target, o, progress, report);
-    const RealizationsMatch m = match_realizations(s.mesh, s.draws, t.mesh, t.draws, o.correspond,
-                                                   progress, report);
+    const Mesh source = load_mesh(a.source, o.intake, report);
+    const Mesh target = load_mesh(a.target, o.intake, report);
+    const MeshesMatch m = match_meshes(source, target, o.analysis, o.skeleton, o.correspond,
+                                       progress, report);
     const MatchRealization& kept = m.kept();
     const Correspondence& c = kept.correspondence;
-    nlohmann::json j = correspondence_to_json(s.draws[kept.pairing.source].skeleton,
-                                              t.draws[kept.pairing.target].skeleton, c);
+    nlohmann::json j = correspondence_to_json(m.source().skeleton, m.target().skeleton, c);
     j["report"] = report.to_json();
     write_text_file_atomic(a.out, j.dump(1) + "\n");
-    if (!a.picture.empty()) render_picture(a.out, a.picture, {&s.mesh, &t.mesh});
+    if (!a.picture.empty()) render_picture(a.out, a.picture, {&source, &target});
     std::printf("%zu key node pairs, %zu link pairs, unmatched links %zu source / %zu target, "
                 "%d tree nodes, %.1f ms; realization '%s' of %zu (consensus %.3f) -> %s\n",
                 c.key_pairs.size(), c.link_pairs.size(), c.unmatched_source_links.size(),
                 c.unmatched_target_links.size(), c.tree_nodes_explored, 1000.0 * c.seconds,
-                kept.pairing.name.c_str(), m.realizations.size(), kept.consensus, a.out.c_str());
+                kept.pairing.name.c_str(), m.realizations.realizations.size(), kept.consensus,
+                a.out.c_str());
     if (c.stopped_early) std::printf("the search stopped early (a bound was hit)\n");
 }
 
@@ -165,16 +166,16 @@ void run_psb(const MatchArgs& a) {
                                                            o.correspond, Progress(), report);
             const double ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-            // A realization scored on its own draws' skeletons and node labels.
-            auto score_of = [&](const MatchRealization& x) {
+            // Every realization scored on its own draws' skeletons and node labels.
+            std::vector<CorrespondenceScore> scores;
+            for (const MatchRealization& x : m.realizations) {
                 const int sd = x.pairing.source, td = x.pairing.target;
-                return score_correspondence(source.d.draws[sd].skeleton, target.d.draws[td].skeleton,
-                                            x.correspondence, source.node_labels[sd],
-                                            target.node_labels[td]);
-            };
-            const MatchRealization& kept = m.kept();
-            const Correspondence& c = kept.correspondence;
-            const CorrespondenceScore sc = score_of(kept);
+                scores.push_back(score_correspondence(source.d.draws[sd].skeleton,
+                                                      target.d.draws[td].skeleton, x.correspondence,
+                                                      source.node_labels[sd], target.node_labels[td]));
+            }
+            const Correspondence& c = m.kept().correspondence;
+            const CorrespondenceScore& sc = scores[m.chosen];
             ++r.pairs;
             r.agreement += sc.agreement;
             r.agreement_min = std::min(r.agreement_min, sc.agreement);
@@ -187,16 +188,17 @@ void run_psb(const MatchArgs& a) {
             double one = 0.0;
             for (const MatchRealization& x : m.realizations) one += 1000.0 * x.correspondence.seconds;
             r.ms_one += one / static_cast<double>(m.realizations.size());
-            r.agreement_first += score_of(m.realizations.front()).agreement;
+            r.agreement_first += scores.front().agreement;
             r.not_first += m.chosen != 0;
             if (!a.details.empty()) {
                 nlohmann::json per = nlohmann::json::array();
-                for (const MatchRealization& x : m.realizations)
-                    per.push_back(
-                        {{"name", x.pairing.name},
-                         {"consensus", x.consensus},
-                         {"log10_leaf_cost", x.correspondence.log10_leaf_cost},
-                         {"agreement", score_of(x).agreement}});
+                for (size_t k = 0; k < m.realizations.size(); ++k) {
+                    const MatchRealization& x = m.realizations[k];
+                    per.push_back({{"name", x.pairing.name},
+                                   {"consensus", x.consensus},
+                                   {"log10_leaf_cost", x.correspondence.log10_leaf_cost},
+                                   {"agreement", scores[k].agreement}});
+                }
                 details.push_back({{"category", category},
                                    {"source", ids[0]},
                                    {"target", ids[i]},

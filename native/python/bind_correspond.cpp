@@ -36,22 +36,13 @@ SurfaceSkeleton skeletonise(const Mesh& mesh, const StageOptions& o, Report& rep
     return analyse_and_extract(mesh, o.analysis, o.skeleton, Progress(), report);
 }
 
-// The `segtransfer match` result: every draw of both meshes analysed, the realizations
-// matched, the one the others agree with most kept (realizations.h); `s` and `t` get the kept
-// realization's analyses.
+// The `segtransfer match` result (realizations.h: every draw of both meshes analysed, the
+// realizations matched, the one the others agree with most kept) into `m`, as JSON.
 nlohmann::json match_json(const Mesh& source, const Mesh& target, const StageOptions& o,
-                          SurfaceSkeleton& s, SurfaceSkeleton& t, Correspondence& c) {
+                          MeshesMatch& m) {
     Report report;
-    std::vector<SurfaceSkeleton> sd =
-        analyse_draws(source, o.analysis, o.skeleton, o.correspond.match_draws, Progress(), report);
-    std::vector<SurfaceSkeleton> td =
-        analyse_draws(target, o.analysis, o.skeleton, o.correspond.match_draws, Progress(), report);
-    RealizationsMatch m = match_realizations(source, sd, target, td, o.correspond, Progress(), report);
-    MatchRealization& kept = m.realizations[m.chosen];
-    s = std::move(sd[kept.pairing.source]);
-    t = std::move(td[kept.pairing.target]);
-    c = std::move(kept.correspondence);
-    nlohmann::json j = correspondence_to_json(s.skeleton, t.skeleton, c);
+    m = match_meshes(source, target, o.analysis, o.skeleton, o.correspond, Progress(), report);
+    nlohmann::json j = correspondence_to_json(m.source().skeleton, m.target().skeleton, m.correspondence());
     j["report"] = report.to_json();
     return j;
 }
@@ -83,9 +74,8 @@ void bind_correspond(py::module_& m) {
             nlohmann::json j;
             {
                 py::gil_scoped_release release;
-                SurfaceSkeleton s, t;
-                Correspondence c;
-                j = match_json(source, target, o, s, t, c);
+                MeshesMatch m;
+                j = match_json(source, target, o, m);
             }
             return from_json(j);
         },
@@ -96,11 +86,10 @@ void bind_correspond(py::module_& m) {
         "skeleton_correspondence",
         [](const Mesh& source, const Mesh& target, const py::handle& options) {
             const StageOptions o = stage_options(options);
-            SurfaceSkeleton s, t;
-            Correspondence c;
+            MeshesMatch m;
             {
                 py::gil_scoped_release release;
-                match_json(source, target, o, s, t, c);
+                match_json(source, target, o, m);
             }
             auto side = [](const Skeleton& k, const std::vector<std::vector<int>>& link_match,
                            py::dict& d, const std::string& prefix) {
@@ -118,8 +107,8 @@ void bind_correspond(py::module_& m) {
                 d[(prefix + "_link_match").c_str()] = match;
             };
             py::dict d;
-            side(s.skeleton, c.source_link_match, d, "source");
-            side(t.skeleton, c.target_link_match, d, "target");
+            side(m.source().skeleton, m.correspondence().source_link_match, d, "source");
+            side(m.target().skeleton, m.correspondence().target_link_match, d, "target");
             return d;
         },
         py::arg("source"), py::arg("target"), py::arg("options") = py::none(),

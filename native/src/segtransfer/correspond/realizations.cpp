@@ -46,7 +46,8 @@ std::vector<SurfaceSkeleton> analyse_draws(const Mesh& mesh, const AnalysisOptio
                                            const SkeletonOptions& skeleton, int draws,
                                            const Progress& progress, Report& report) {
     if (draws < 1 || draws > 6)
-        throw InputError("draws must be in 1..6 (correspond.match_draws), got " + std::to_string(draws));
+        throw InputError("draws must be in 1..6 (correspond.match_draws, skeleton_transfer.draws), got " +
+                         std::to_string(draws));
     std::vector<SurfaceSkeleton> out(draws);
     std::vector<Report> reports(draws);
     MeanProgress parts(progress, draws);
@@ -116,19 +117,6 @@ double carried_agreement(const std::vector<Vec3>& a, const std::vector<Vec3>& b,
     return total > 0.0 ? agree / total : 0.0;
 }
 
-namespace {
-
-std::vector<double> vertex_areas(const Mesh& mesh) {
-    std::vector<double> out(mesh.vertex_count(), 0.0);
-    for (int t = 0; t < mesh.triangle_count(); ++t) {
-        const double third = triangle_area(mesh, t) / 3.0;
-        for (int v : mesh.triangles[t]) out[v] += third;
-    }
-    return out;
-}
-
-}  // namespace
-
 RealizationsMatch match_realizations(const Mesh& source, const std::vector<SurfaceSkeleton>& s,
                                      const Mesh& target, const std::vector<SurfaceSkeleton>& t,
                                      const CorrespondOptions& options, const Progress& progress,
@@ -167,7 +155,7 @@ RealizationsMatch match_realizations(const Mesh& source, const std::vector<Surfa
                                            t[r.pairing.target].skeleton, r.correspondence,
                                            target.vertex_count());
         });
-        const std::vector<double> areas = vertex_areas(target);
+        const std::vector<double>& areas = t.front().functions.vertex_areas;  // in the mesh's numbering
         const double distance = options.consensus_distance * bounding_box_diagonal(source);
         std::vector<std::vector<double>> agreement(n, std::vector<double>(n, 1.0));
         for (int a = 0; a < n; ++a)
@@ -197,6 +185,17 @@ RealizationsMatch match_realizations(const Mesh& source, const std::vector<Surfa
                                            {"chosen", out.kept().pairing.name}};
     report.set_counter("correspond.realizations", n);
     return out;
+}
+
+MeshesMatch match_meshes(const Mesh& source, const Mesh& target, const AnalysisOptions& analysis,
+                         const SkeletonOptions& skeleton, const CorrespondOptions& options,
+                         const Progress& progress, Report& report) {
+    MeshesMatch m;
+    m.source_draws = analyse_draws(source, analysis, skeleton, options.match_draws, progress, report);
+    m.target_draws = analyse_draws(target, analysis, skeleton, options.match_draws, progress, report);
+    m.realizations = match_realizations(source, m.source_draws, target, m.target_draws, options,
+                                        progress, report);
+    return m;
 }
 
 }  // namespace segtransfer

@@ -38,8 +38,7 @@ void for_each_draw(int draws, const std::function<void(int)>& analyse);
 
 //! The mesh analysed and skeletonised on each draw (draw_analysis_options; the later draws
 //! reuse draw k % 2's functions as analyse_and_extract allows). Stage times of every draw go
-//! into `report`, warnings of the first. Throws InputError (naming correspond.match_draws, the
-//! option `match` reads) unless 1 <= draws <= 6.
+//! into `report`, warnings of the first. Throws InputError unless 1 <= draws <= 6.
 std::vector<SurfaceSkeleton> analyse_draws(const Mesh& mesh, const AnalysisOptions& analysis,
                                            const SkeletonOptions& skeleton, int draws,
                                            const Progress& progress, Report& report);
@@ -81,5 +80,20 @@ RealizationsMatch match_realizations(const Mesh& source, const std::vector<Surfa
                                      const Mesh& target, const std::vector<SurfaceSkeleton>& t,
                                      const CorrespondOptions& options, const Progress& progress,
                                      Report& report);
+
+//! Both meshes analysed on options.match_draws draws and their realizations matched
+//! (analyse_draws, match_realizations): what `segtransfer match` and the Python module's match
+//! return. The kept realization's analyses and correspondence through the accessors.
+struct MeshesMatch {
+    std::vector<SurfaceSkeleton> source_draws, target_draws;
+    RealizationsMatch realizations;
+    const MatchRealization& kept() const { return realizations.kept(); }
+    const SurfaceSkeleton& source() const { return source_draws[kept().pairing.source]; }
+    const SurfaceSkeleton& target() const { return target_draws[kept().pairing.target]; }
+    const Correspondence& correspondence() const { return kept().correspondence; }
+};
+MeshesMatch match_meshes(const Mesh& source, const Mesh& target, const AnalysisOptions& analysis,
+                         const SkeletonOptions& skeleton, const CorrespondOptions& options,
+                         const Progress& progress, Report& report);
 
 }  // namespace segtransfer

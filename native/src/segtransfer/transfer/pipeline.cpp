@@ -713,20 +713,12 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         impl_->proxied = make_proxied(source, options.proxy, Progress(), report);
         const Mesh& working = impl_->proxied.working();
         impl_->working_labels = working_labels(impl_->proxied, tri_labels);
-        // Every draw (parallel_for passes an error on); the later draws' warnings repeat the
-        // first's, their times count.
-        const int draws = impl_->draw_count();
-        impl_->analysed.resize(draws);
-        impl_->node_labels.resize(draws);
-        std::vector<Report> reports(draws);
-        for_each_draw(draws, [&](int k) {
-            AnalysedMesh& a = impl_->analysed[k];
-            a = analyse_and_extract(working, impl_->analysis_options(k), options.skeleton,
-                                    Progress(), k == 0 ? report : reports[k],
-                                    k >= 2 ? &impl_->analysed[k % 2].functions : nullptr);
-            impl_->node_labels[k] = majority_node_labels(a.skeleton, working, impl_->working_labels);
-        });
-        for (int k = 1; k < draws; ++k) report.merge_seconds(reports[k]);
+        // Every draw (an error is passed on); the later draws' warnings repeat the first's,
+        // their times count.
+        impl_->analysed = analyse_draws(working, options.analysis, options.skeleton,
+                                        impl_->draw_count(), Progress(), report);
+        for (const AnalysedMesh& a : impl_->analysed)
+            impl_->node_labels.push_back(majority_node_labels(a.skeleton, working, impl_->working_labels));
         report.data()["source_skeleton"] = {
             {"nodes", impl_->analysed[0].skeleton.node_count()},
             {"links", impl_->analysed[0].skeleton.links.size()}};
