@@ -86,8 +86,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         for (std::size_t t = 0; t < source_triangles.size(); ++t)
             source_triangles[t] = in.ConsumeIntegralInRange<int>(-1, 3);
         std::vector<int> target_triangles(target.triangles.size(), 0);
-        const auto ls = majority_node_labels(ss, source, source_triangles);
-        const auto lt = majority_node_labels(st, target, target_triangles);
+        const auto ls = majority_node_labels(ss, source, source_triangles, NodeVertices::owned);
+        const auto lt = majority_node_labels(st, target, target_triangles, NodeVertices::owned);
         (void)score_correspondence(ss, st, c, ls, lt);
         (void)correspondence_to_json(ss, st, c);
     });

@@ -89,3 +89,36 @@ def test_label_pictures_colour_each_part_and_share_names(mesh_file, tmp_path):
     bad = subprocess.run([sys.executable, str(LABELS), str(png), "no_labels_given.off"],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "MESH:LABELS" in bad.stderr
+
+
+OWNERSHIP = ROOT / "tools" / "render_ownership.py"
+
+
+def test_ownership_picture_and_its_node_per_triangle(cli, mesh_file, tmp_path):
+    """tools/render_ownership.py: the collapse and the ownership side by side, each triangle in
+    its node's colour; a skeleton of another mesh is refused."""
+    out, png = tmp_path / "s.json", tmp_path / "own.png"
+    subprocess.run([cli, "skeleton", str(mesh_file), "--out", str(out)], check=True,
+                   capture_output=True, timeout=120)
+    skeleton = __import__("json").loads(out.read_text())
+    owned = sum(len(n["vertices"]) for n in skeleton["nodes"])
+    run = subprocess.run([sys.executable, str(OWNERSHIP), str(png), str(mesh_file), str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    assert png.is_file() and inked(png) > 1000
+    sys.path.insert(0, str(OWNERSHIP.parent))
+    import render_ownership
+
+    nodes = [{"vertices": [0, 1], "collapsed_vertices": [0, 1, 2]},
+             {"vertices": [2, 3], "collapsed_vertices": [3]}]
+    assert render_ownership.vertex_nodes(nodes, "vertices", 4).tolist() == [0, 0, 1, 1]
+    assert render_ownership.vertex_nodes(nodes, "collapsed_vertices", 4).tolist() == [0, 0, 0, 1]
+    without = [{"vertices": [0, 1]}, {"vertices": [2, 3]}]  # no spread: the owned ones
+    assert render_ownership.vertex_nodes(without, "collapsed_vertices", 4).tolist() == [0, 0, 1, 1]
+    triangles = np.array([[0, 1, 2], [2, 3, 0], [0, 2, 3]])
+    assert render_ownership.triangle_nodes(triangles, np.array([0, 0, 1, 1])).tolist() == [0, 1, 1]
+    small = tmp_path / "small.off"
+    small.write_text("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n")
+    bad = subprocess.run([sys.executable, str(OWNERSHIP), str(png), str(small), str(out)],
+                         capture_output=True, text=True, timeout=60)
+    assert owned > 4 and bad.returncode == 2 and "does not belong" in bad.stderr

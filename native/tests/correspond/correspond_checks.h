@@ -53,7 +53,7 @@ inline Prepared prepare(const fixtures::ShapeParams& params) {
     std::vector<int> triangle_part(p.mesh.triangle_count());
     for (int t = 0; t < p.mesh.triangle_count(); ++t)
         triangle_part[t] = p.shape.face_part[p.mesh.triangle_polygon[t]];
-    p.node_part = majority_node_labels(p.skeleton, p.mesh, triangle_part);
+    p.node_part = majority_node_labels(p.skeleton, p.mesh, triangle_part, NodeVertices::owned);
     return p;
 }
 

@@ -39,7 +39,7 @@ std::vector<test::Prepared> prepared_draws(const fixtures::ShapeParams& params, 
         test::Prepared p = base;
         p.functions = a.functions;
         p.skeleton = a.skeleton;
-        p.node_part = majority_node_labels(p.skeleton, p.mesh, triangle_part);
+        p.node_part = majority_node_labels(p.skeleton, p.mesh, triangle_part, NodeVertices::owned);
         out.push_back(std::move(p));
     }
     return out;

@@ -311,10 +311,11 @@ TEST(Skeleton, HandingOverEveryLinksVerticesLeavesFewerNodesWithout) {
     p.target_faces = 4000;
     p.pose = 0.4;
     const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
-    SkeletonOptions all;
+    SkeletonOptions owners, all;  // the collapse nodes own (no spread), as the hand-over left them
+    owners.spread_ownership = all.spread_ownership = false;
     all.hand_over = 0;
     all.terminals_hand_over = true;
-    const Result a = run(m), b = run(m, all);
+    const Result a = run(m, owners), b = run(m, all);
     auto empty = [](const Skeleton& s) {
         int n = 0;
         for (const auto& node : s.nodes) n += node.vertices.empty();
@@ -329,4 +330,42 @@ TEST(Skeleton, HandingOverEveryLinksVerticesLeavesFewerNodesWithout) {
     for (const auto& node : b.s.nodes)
         for (int v : node.vertices) ++owner[v];
     EXPECT_EQ(std::count(owner.begin(), owner.end(), 1), m.vertex_count());
+}
+
+TEST(Skeleton, SpreadingOwnershipKeepsTheGeometryAndTheCollapsedVertices) {
+    fixtures::ShapeParams p;
+    p.target_faces = 4000;
+    p.pose = 0.4;
+    const Mesh m = fixtures::to_mesh(fixtures::make_shape(p));
+    SkeletonOptions collapse_owners;
+    collapse_owners.spread_ownership = false;
+    const Result a = run(m, collapse_owners), b = run(m);
+    ASSERT_EQ(a.s.node_count(), b.s.node_count());
+    EXPECT_TRUE(a.s.collapsed.empty());
+    ASSERT_EQ(b.s.collapsed.size(), b.s.nodes.size());
+    int empty_a = 0, empty_b = 0;
+    for (int n = 0; n < a.s.node_count(); ++n) {
+        // same nodes, positions, radii and links; the collapse is what the owners were
+        EXPECT_NEAR((a.s.nodes[n].position - b.s.nodes[n].position).norm(), 0.0, 1e-12);
+        EXPECT_DOUBLE_EQ(a.s.nodes[n].radius, b.s.nodes[n].radius);
+        EXPECT_EQ(a.s.node_neighbors[n], b.s.node_neighbors[n]);
+        EXPECT_EQ(b.s.collapsed_of(n), a.s.nodes[n].vertices);
+        EXPECT_EQ(a.s.collapsed_of(n), a.s.nodes[n].vertices);
+        empty_a += a.s.nodes[n].vertices.empty();
+        empty_b += b.s.nodes[n].vertices.empty();
+    }
+    for (int v = 0; v < m.vertex_count(); ++v) EXPECT_EQ(b.s.collapsed_into(v), a.s.vertex_node[v]);
+    EXPECT_GT(empty_a, 0);
+    EXPECT_LT(empty_b, empty_a / 4);
+    std::vector<int> owner(m.vertex_count(), 0);
+    for (const auto& node : b.s.nodes)
+        for (int v : node.vertices) ++owner[v];
+    EXPECT_EQ(std::count(owner.begin(), owner.end(), 1), m.vertex_count());
+    // both relations survive the JSON; without a spread it holds the owners only
+    const Skeleton back = skeleton_from_json(skeleton_to_json(b.s));
+    EXPECT_EQ(back.collapsed, b.s.collapsed);
+    EXPECT_EQ(back.collapse_node, b.s.collapse_node);
+    EXPECT_EQ(back.vertex_node, b.s.vertex_node);
+    EXPECT_FALSE(skeleton_to_json(a.s)["nodes"][0].contains("collapsed_vertices"));
+    EXPECT_TRUE(skeleton_from_json(skeleton_to_json(a.s)).collapsed.empty());
 }

@@ -462,7 +462,7 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
         const auto& tri = source_triangle_labels;
         Report r;
         return polygon_labels_from_triangles(
-            posed, transfer_by_skeleton(source, s, tri, majority_node_labels(s.skeleton, source, tri),
+            posed, transfer_by_skeleton(source, s, tri, majority_node_labels(s.skeleton, source, tri, NodeVertices::collapsed),
                                         posed, t, defaults.correspond, defaults.skeleton_transfer,
                                         Progress(), r));
     };

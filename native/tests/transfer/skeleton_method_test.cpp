@@ -33,7 +33,8 @@ Side prepare(const fixtures::ShapeParams& params, const AnalysisOptions& analysi
     Report report;
     s.analysed = analyse_and_extract(s.mesh, analysis, SkeletonOptions{}, Progress(), report);
     s.triangle_labels = triangle_labels_from_polygons(s.mesh, s.shape.labels.ids);
-    s.node_labels = majority_node_labels(s.analysed.skeleton, s.mesh, s.triangle_labels);
+    s.node_labels = majority_node_labels(s.analysed.skeleton, s.mesh, s.triangle_labels,
+                                         NodeVertices::collapsed);
     return s;
 }
 

@@ -126,10 +126,11 @@ Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& f
 nlohmann::json correspondence_to_json(const Skeleton& source, const Skeleton& target,
                                       const Correspondence& c);
 
-//! Per skeleton node: the label covering most of its owned vertices (a vertex takes the label
-//! of the most of its triangles; -1 where none is labelled). `triangle_labels` per triangle.
+//! Per skeleton node: the label covering most of its vertices (`which`: owned, the benchmark's
+//! node labels; collapsed, the transfer's) (a vertex takes the label of the most of its
+//! triangles; -1 where none is labelled). `triangle_labels` per triangle.
 std::vector<int> majority_node_labels(const Skeleton& skeleton, const Mesh& mesh,
-                                      const std::vector<int>& triangle_labels);
+                                      const std::vector<int>& triangle_labels, NodeVertices which);
 
 //! How much of the source skeleton's length was matched and agrees in label.
 struct CorrespondenceScore {

@@ -79,12 +79,12 @@ std::vector<int> majority_vertex_labels(const Mesh& mesh, const std::vector<int>
 }  // namespace
 
 std::vector<int> majority_node_labels(const Skeleton& skeleton, const Mesh& mesh,
-                                      const std::vector<int>& triangle_labels) {
+                                      const std::vector<int>& triangle_labels, NodeVertices which) {
     const std::vector<int> vertex_label = majority_vertex_labels(mesh, triangle_labels);
     std::vector<int> out(skeleton.node_count(), -1);
     for (int n = 0; n < skeleton.node_count(); ++n) {
         std::map<int, int> m;
-        for (int v : skeleton.nodes[n].vertices)
+        for (int v : skeleton.vertices_of(n, which))
             if (v >= 0 && v < mesh.vertex_count() && vertex_label[v] >= 0) ++m[vertex_label[v]];
         out[n] = top_vote(m);
     }

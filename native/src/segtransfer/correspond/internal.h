@@ -25,8 +25,8 @@ struct SkeletonGraph {
     double mean_msp = 1.0;           //!< length-weighted mean node MSP (descriptor scale)
     std::vector<double> link_length;
     double total_length = 0.0;       //!< sum of link lengths (> 0)
-    std::vector<double> node_agd;    //!< mean normalised AGD of the owned vertices
-    std::vector<double> node_msp;    //!< mean MSP of the owned vertices
+    std::vector<double> node_agd;    //!< mean normalised AGD of the vertices that collapsed into the node (Skeleton::collapsed_of)
+    std::vector<double> node_msp;    //!< mean MSP of those vertices
     std::vector<std::vector<HalfLink>> leaving;  //!< per node (empty for inner link nodes)
     std::vector<int> key_nodes;      //!< nodes that end a link
     std::vector<int> junctions;      //!< key nodes with three or more half-links

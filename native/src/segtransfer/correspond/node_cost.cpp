@@ -37,7 +37,7 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
     for (int i = 0; i < n; ++i) {
         agds.clear();
         msps.clear();
-        for (int v : s.nodes[i].vertices) {
+        for (int v : s.collapsed_of(i)) {
             if (v < 0 || v >= vertex_count || !std::isfinite(f.agd[v])) continue;
             agds.push_back(f.agd[v]);
             msps.push_back(std::isfinite(f.msp[v]) ? f.msp[v] : 0.0);
@@ -263,7 +263,7 @@ namespace {
 double cluster_agd(const SkeletonGraph& g, const std::vector<int>& cluster) {
     double sum = 0.0, weight = 0.0;
     for (int c : cluster) {
-        const double w = std::max<size_t>(1, g.s->nodes[c].vertices.size());
+        const double w = std::max<size_t>(1, g.s->collapsed_of(c).size());
         sum += w * g.node_agd[c];
         weight += w;
     }

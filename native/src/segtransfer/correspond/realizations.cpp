@@ -65,12 +65,12 @@ std::vector<Vec3> carried_positions(const Mesh& source, const Skeleton& source_s
                                     int target_vertex_count) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const int ns = source_skeleton.node_count(), nt = target_skeleton.node_count();
-    // Each source node: the mean of its owned vertices (none: unknown).
+    // Each source node: the mean of the vertices that collapsed into it (none: unknown).
     std::vector<Vec3> centre(ns, Vec3::Constant(nan));
     for (int s = 0; s < ns; ++s) {
         Vec3 sum = Vec3::Zero();
         int count = 0;
-        for (int v : source_skeleton.nodes[s].vertices)
+        for (int v : source_skeleton.collapsed_of(s))
             if (v >= 0 && v < source.vertex_count()) sum += source.positions[v], ++count;
         if (count > 0) centre[s] = sum / count;
     }
@@ -99,7 +99,7 @@ std::vector<Vec3> carried_positions(const Mesh& source, const Skeleton& source_s
     }
     std::vector<Vec3> out(target_vertex_count, Vec3::Constant(nan));
     for (int j = 0; j < nt; ++j)
-        for (int v : target_skeleton.nodes[j].vertices)
+        for (int v : target_skeleton.collapsed_of(j))
             if (v >= 0 && v < target_vertex_count) out[v] = at[j];
     return out;
 }

@@ -44,8 +44,9 @@ std::vector<SurfaceSkeleton> analyse_draws(const Mesh& mesh, const AnalysisOptio
                                            const Progress& progress, Report& report);
 
 //! Where a correspondence sends each target vertex on the source: the mean position of the
-//! source vertices owned by the source node its node is matched to (an unmatched target node
-//! takes the nearest matched one's, by skeleton edges; NaN where there is none).
+//! source vertices that collapsed into the source node matched to the node the target vertex
+//! collapsed into (Skeleton::collapsed_of; an unmatched target node takes the nearest matched
+//! one's, by skeleton edges; NaN where there is none).
 std::vector<Vec3> carried_positions(const Mesh& source, const Skeleton& source_skeleton,
                                     const Skeleton& target_skeleton, const Correspondence& c,
                                     int target_vertex_count);

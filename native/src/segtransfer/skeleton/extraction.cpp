@@ -21,6 +21,8 @@ struct Work {
     const std::vector<Vec3>* shrunk = nullptr;
     const SurfaceFunctions* f = nullptr;
     const Mesh* mesh = nullptr;
+    //! Each node's vertices before SkeletonOptions::spread_ownership (empty without it).
+    std::vector<std::vector<int>> collapsed;
 
     int size() const { return static_cast<int>(g.position.size()); }
     int degree(int a) const { return static_cast<int>(g.adjacent[a].size()); }
@@ -56,10 +58,14 @@ struct Work {
         for (int v : g.owned[a]) s += (*shrunk)[v];
         if (!g.owned[a].empty()) g.position[a] = s / static_cast<double>(g.owned[a].size());
     }
+    //! The vertices that collapsed into node a (its owned ones before any spread).
+    const std::vector<int>& collapsed_of(int a) const {
+        return a < static_cast<int>(collapsed.size()) ? collapsed[a] : g.owned[a];
+    }
     double radius(int a) const {
         double s = 0.0;
-        for (int v : g.owned[a]) s += f->local_radius(v);
-        return g.owned[a].empty() ? 0.0 : s / static_cast<double>(g.owned[a].size());
+        for (int v : collapsed_of(a)) s += f->local_radius(v);
+        return collapsed_of(a).empty() ? 0.0 : s / static_cast<double>(collapsed_of(a).size());
     }
 };
 
@@ -389,6 +395,49 @@ int complete_extremities(Work& w, const Mesh& mesh, const SurfaceFunctions& f, d
     return added;
 }
 
+// End nodes hand each of their vertices to the nearest (by shrunk point) of themselves and the
+// first `hand_over` nodes of each of their rebuilt chains (0: every inner node).
+void hand_over_ends(Work& w, const std::vector<std::vector<int>>& rebuilt, int hand_over,
+                    bool terminals_hand_over) {
+    const std::vector<Vec3>& q = *w.shrunk;
+    std::vector<std::vector<int>> near(w.size());
+    for (const auto& nodes : rebuilt) {
+        // hand_over 0: every inner node of the chain (the other end keeps its own)
+        const size_t whole = nodes.size() > 2 ? nodes.size() - 2 : nodes.size() - 1;
+        const size_t reach = hand_over > 0 ? std::min<size_t>(hand_over, nodes.size() - 1) : whole;
+        for (size_t i = 1; i <= reach; ++i) near[nodes.front()].push_back(nodes[i]);
+        for (size_t i = 1; i <= reach; ++i) near[nodes.back()].push_back(nodes[nodes.size() - 1 - i]);
+    }
+    for (int e = 0; e < static_cast<int>(near.size()); ++e) {
+        // Terminals keep theirs: the tip vertices are what a terminal stands for.
+        if (near[e].empty() || !w.alive[e] || (w.degree(e) == 1 && !terminals_hand_over)) continue;
+        std::vector<int> keep;
+        for (int v : w.g.owned[e]) {
+            int best = e;
+            double best_d = (w.g.position[e] - q[v]).squaredNorm();
+            for (int x : near[e]) {
+                const double d = (w.g.position[x] - q[v]).squaredNorm();
+                if (d < best_d) best_d = d, best = x;
+            }
+            if (best == e) keep.push_back(v);
+            else w.g.owned[best].push_back(v);
+        }
+        if (keep.empty() && !w.g.owned[e].empty()) {  // a junction keeps at least one vertex
+            const int v = w.g.owned[e].front();
+            for (int x : near[e]) {
+                auto& o = w.g.owned[x];
+                auto it = std::find(o.begin(), o.end(), v);
+                if (it != o.end()) {
+                    o.erase(it);
+                    break;
+                }
+            }
+            keep.push_back(v);
+        }
+        w.g.owned[e] = std::move(keep);
+    }
+}
+
 // Rebuilds every chain with nodes about `spacing` apart along its polyline (the ends stay) and
 // gives each mesh vertex of the chain's inner nodes to the new node nearest to its shrunk point;
 // the vertices of an end node may move to the nearest of the first nodes of its chains. This
@@ -444,43 +493,40 @@ void resample_chains(Work& w, double spacing, int hand_over, bool terminals_hand
         }
         rebuilt.push_back(std::move(nodes));
     }
-    // End nodes may hand vertices to the first few nodes of their chains.
+    hand_over_ends(w, rebuilt, hand_over, terminals_hand_over);
+}
+
+// SkeletonOptions::spread_ownership: every vertex goes to the nearest (by shrunk point) of its
+// node and the nodes of the links through that node; a node that owned vertices keeps its
+// nearest one. What the hand-over left is kept in w.collapsed, for the radii and
+// Skeleton::collapsed.
+void spread_ownership(Work& w) {
+    const std::vector<Vec3>& q = *w.shrunk;
+    w.collapsed = w.g.owned;
     std::vector<std::vector<int>> near(w.size());
-    for (const auto& nodes : rebuilt) {
-        // hand_over 0: every inner node of the chain (the other end keeps its own)
-        const size_t whole = nodes.size() > 2 ? nodes.size() - 2 : nodes.size() - 1;
-        const size_t reach = hand_over > 0 ? std::min<size_t>(hand_over, nodes.size() - 1) : whole;
-        for (size_t i = 1; i <= reach; ++i) near[nodes.front()].push_back(nodes[i]);
-        for (size_t i = 1; i <= reach; ++i) near[nodes.back()].push_back(nodes[nodes.size() - 1 - i]);
-    }
-    for (int e = 0; e < static_cast<int>(near.size()); ++e) {
-        // Terminals keep theirs: the tip vertices are what a terminal stands for.
-        if (near[e].empty() || !w.alive[e] || (w.degree(e) == 1 && !terminals_hand_over)) continue;
-        std::vector<int> keep;
-        for (int v : w.g.owned[e]) {
-            int best = e;
-            double best_d = (w.g.position[e] - q[v]).squaredNorm();
-            for (int x : near[e]) {
-                const double d = (w.g.position[x] - q[v]).squaredNorm();
-                if (d < best_d) best_d = d, best = x;
-            }
-            if (best == e) keep.push_back(v);
-            else w.g.owned[best].push_back(v);
+    for (const auto& ch : build_chains(w))
+        for (int x : ch) near[x].insert(near[x].end(), ch.begin(), ch.end());
+    std::vector<std::vector<int>> owned(w.size());
+    for (int a = 0; a < w.size(); ++a) {
+        if (!w.alive[a] || w.collapsed[a].empty()) continue;
+        int kept = -1;  // the vertex nearest to a, which a keeps in any case
+        double kept_d = std::numeric_limits<double>::infinity();
+        for (int v : w.collapsed[a]) {
+            const double da = (w.g.position[a] - q[v]).squaredNorm();
+            if (da < kept_d) kept_d = da, kept = v;
         }
-        if (keep.empty() && !w.g.owned[e].empty()) {  // a junction keeps at least one vertex
-            const int v = w.g.owned[e].front();
-            for (int x : near[e]) {
-                auto& o = w.g.owned[x];
-                auto it = std::find(o.begin(), o.end(), v);
-                if (it != o.end()) {
-                    o.erase(it);
-                    break;
+        for (int v : w.collapsed[a]) {
+            int best = a;
+            double best_d = (w.g.position[a] - q[v]).squaredNorm();
+            if (v != kept)
+                for (int x : near[a]) {
+                    const double d = (w.g.position[x] - q[v]).squaredNorm();
+                    if (d < best_d) best_d = d, best = x;
                 }
-            }
-            keep.push_back(v);
+            owned[best].push_back(v);
         }
-        w.g.owned[e] = std::move(keep);
     }
+    w.g.owned = std::move(owned);
 }
 
 void smooth_chains(Work& w, int iterations) {
@@ -502,7 +548,7 @@ Skeleton finish(const Work& w, int vertex_count) {
     // Radius: from the owned vertices; a node without any takes its neighbours' mean.
     std::vector<double> radius(w.size(), -1.0);
     for (int a = 0; a < w.size(); ++a)
-        if (w.alive[a] && !w.g.owned[a].empty()) radius[a] = w.radius(a);
+        if (w.alive[a] && !w.collapsed_of(a).empty()) radius[a] = w.radius(a);
     for (int pass = 0; pass < w.size(); ++pass) {
         bool missing = false;
         std::vector<double> next = radius;
@@ -539,6 +585,15 @@ Skeleton finish(const Work& w, int vertex_count) {
     s.vertex_node.assign(vertex_count, -1);
     for (int n = 0; n < s.node_count(); ++n)
         for (int v : s.nodes[n].vertices) s.vertex_node[v] = n;
+    if (!w.collapsed.empty()) {
+        s.collapse_node.assign(vertex_count, -1);
+        for (int a = 0; a < w.size(); ++a)
+            if (index[a] >= 0) {
+                s.collapsed.push_back(w.collapsed[a]);
+                std::sort(s.collapsed.back().begin(), s.collapsed.back().end());
+                for (int v : w.collapsed[a]) s.collapse_node[v] = index[a];
+            }
+    }
     for (const auto& ch : build_chains(w)) {
         SkeletonLink link;
         for (int a : ch) link.nodes.push_back(index[a]);
@@ -590,6 +645,7 @@ Skeleton extract_in_order(const Mesh& mesh, const SurfaceFunctions& f, const Ske
         resample_chains(w, options.node_spacing * f.topology.bbox_diagonal, options.hand_over,
                         options.terminals_hand_over);
         smooth_chains(w, options.link_smoothing_iterations);
+        if (options.spread_ownership) spread_ownership(w);
         s = finish(w, nv);
     }
     int junctions = 0, terminals = 0;
@@ -642,11 +698,14 @@ Skeleton extract(const Mesh& mesh, const SurfaceFunctions& f, const SkeletonOpti
     const CanonicalOrder& order = w.order;
     const SurfaceFunctions g = renumber_functions(f, order, true, w.mesh, &w.topology);
     Skeleton s = extract_in_order(w.mesh, g, options, progress, report, contracted);
-    for (SkeletonNode& node : s.nodes) {
-        for (int& v : node.vertices) v = order.vertex[v];
-        std::sort(node.vertices.begin(), node.vertices.end());
-    }
+    auto to_mesh_numbers = [&](std::vector<int>& vertices) {
+        for (int& v : vertices) v = order.vertex[v];
+        std::sort(vertices.begin(), vertices.end());
+    };
+    for (SkeletonNode& node : s.nodes) to_mesh_numbers(node.vertices);
+    for (std::vector<int>& c : s.collapsed) to_mesh_numbers(c);
     s.vertex_node = to_mesh_order(s.vertex_node, order);
+    if (!s.collapse_node.empty()) s.collapse_node = to_mesh_order(s.collapse_node, order);
     return s;
 }
 

@@ -26,19 +26,24 @@ struct SkeletonOptions {
     double loop_min_perimeter = 3.0;     //!< a loop shorter than this x 2 pi x its mean radius is contraction noise and is cut
     int hand_over = 3;                   //!< after resampling, a junction may hand its vertices to this many nodes of each of its chains (the nearest by shrunk point); 0 = every inner node of the chain
     bool terminals_hand_over = false;    //!< terminals may hand theirs over too (false: a terminal keeps every vertex it collapsed)
+    bool spread_ownership = true;        //!< after smoothing, each vertex is owned by the node nearest to its shrunk point among its collapse node and the nodes of that node's links, so inner link nodes own vertices too (SkeletonNode::vertices); false: the owners are the collapse nodes
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonOptions, shrink_smoothing_iterations, shape_weight,
                                                 sampling_weight, node_spacing, prune_protrusion,
                                                 prune_rounds, link_smoothing_iterations,
                                                 extremity_reach, loop_min_perimeter, hand_over,
-                                                terminals_hand_over)
+                                                terminals_hand_over, spread_ownership)
 
 //! A skeleton node: a point inside the solid with the mesh vertices it stands for.
 struct SkeletonNode {
     Vec3 position = Vec3::Zero();
     double radius = 0.0;        //!< local MSP radius: mean SurfaceFunctions::local_radius of the owned vertices
-    std::vector<int> vertices;  //!< owned mesh vertices (0-based, ascending)
+    std::vector<int> vertices;  //!< owned mesh vertices (0-based, ascending): the surface the node stands for
 };
+
+//! Which vertices of a node: those it owns (SkeletonNode::vertices) or those that collapsed into
+//! it (Skeleton::collapsed).
+enum class NodeVertices { owned, collapsed };
 
 //! A chain of nodes between two ends (junctions or terminals); both ends are the same node for a
 //! loop. A node with no neighbour (a mesh piece too small to have a curve) is a link of one node.
@@ -53,8 +58,23 @@ struct Skeleton {
     std::vector<SkeletonLink> links;
     std::vector<std::vector<int>> node_neighbors;  //!< adjacency (sorted), one entry per node
     std::vector<int> vertex_node;                  //!< mesh vertex -> owning node
+    //! The vertices each node collapsed into it (after the hand-over of step 7), ascending, and
+    //! mesh vertex -> that node; both empty when they are the owned ones
+    //! (SkeletonOptions::spread_ownership false). The correspondence's node descriptors and the
+    //! transfer read these (docs/stages/skeleton.md, step 9).
+    std::vector<std::vector<int>> collapsed;
+    std::vector<int> collapse_node;
 
     int node_count() const { return static_cast<int>(nodes.size()); }
+    //! The vertices that collapsed into `node` (its owned ones without a spread).
+    const std::vector<int>& collapsed_of(int node) const {
+        return collapsed.empty() ? nodes[node].vertices : collapsed[node];
+    }
+    const std::vector<int>& vertices_of(int node, NodeVertices which) const {
+        return which == NodeVertices::owned ? nodes[node].vertices : collapsed_of(node);
+    }
+    //! The node vertex v collapsed into (-1 when v is out of range or has none).
+    int collapsed_into(int v) const;
     int degree(int node) const { return static_cast<int>(node_neighbors[node].size()); }
     bool is_junction(int node) const { return degree(node) >= 3; }
     bool is_terminal(int node) const { return degree(node) == 1; }
@@ -70,7 +90,9 @@ struct Skeleton {
 //! Extracts the skeleton: shrink every vertex inwards by its MSP radius, contract the shrunk
 //! mesh to a curve by edge collapse (Au et al. 2008 costs), hand the vertices of each collapsed
 //! vertex to the survivor, cut contraction loops, prune surface-detail branches, resample the
-//! links to `node_spacing`, re-centre and smooth them. See docs/stages/skeleton.md.
+//! links to `node_spacing`, re-centre and smooth them, then (SkeletonOptions::spread_ownership)
+//! give each vertex to the nearest node of the links through the node it collapsed into, keeping
+//! the collapse in Skeleton::collapsed. See docs/stages/skeleton.md.
 //! `functions` must come from analyse_surface on the same mesh. Report: seconds under
 //! "skeleton.shrink", "skeleton.contract", "skeleton.links"; counters skeleton.nodes,
 //! skeleton.junctions, skeleton.terminals, skeleton.loops; warnings skeleton_*.

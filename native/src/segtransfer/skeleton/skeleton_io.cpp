@@ -47,12 +47,20 @@ int Skeleton::loop_count() const {
     return static_cast<int>(edges / 2 - node_count() + component_count());
 }
 
+int Skeleton::collapsed_into(int v) const {
+    const std::vector<int>& owner = collapse_node.empty() ? vertex_node : collapse_node;
+    return v >= 0 && v < static_cast<int>(owner.size()) ? owner[v] : -1;
+}
+
 nlohmann::json skeleton_to_json(const Skeleton& s) {
     nlohmann::json nodes = nlohmann::json::array();
-    for (const auto& n : s.nodes)
+    for (int i = 0; i < s.node_count(); ++i) {
+        const SkeletonNode& n = s.nodes[i];
         nodes.push_back({{"position", {n.position.x(), n.position.y(), n.position.z()}},
                          {"radius", n.radius},
                          {"vertices", n.vertices}});
+        if (!s.collapsed.empty()) nodes.back()["collapsed_vertices"] = s.collapsed[i];
+    }
     nlohmann::json links = nlohmann::json::array();
     for (const auto& l : s.links) links.push_back({{"nodes", l.nodes}});
     return {{"nodes", std::move(nodes)}, {"links", std::move(links)}};
@@ -64,6 +72,8 @@ Skeleton skeleton_from_json(const nlohmann::json& j) {
         if (!j.is_object() || !j.contains("nodes") || !j.contains("links"))
             throw InputError("skeleton JSON needs \"nodes\" and \"links\"");
         int max_vertex = -1;
+        std::vector<std::vector<int>> collapsed;  // "collapsed_vertices", where given
+        bool any_collapsed = false;
         for (const auto& jn : j.at("nodes")) {
             SkeletonNode n;
             const auto& p = jn.at("position");
@@ -75,6 +85,8 @@ Skeleton skeleton_from_json(const nlohmann::json& j) {
                 if (v < 0) throw InputError("skeleton JSON: negative vertex index");
                 max_vertex = std::max(max_vertex, v);
             }
+            any_collapsed = any_collapsed || jn.contains("collapsed_vertices");
+            collapsed.push_back(jn.value("collapsed_vertices", std::vector<int>{}));
             s.nodes.push_back(std::move(n));
         }
         s.node_neighbors.resize(s.nodes.size());
@@ -103,6 +115,21 @@ Skeleton skeleton_from_json(const nlohmann::json& j) {
                     throw InputError("skeleton JSON: vertex " + std::to_string(v) + " has two nodes");
                 s.vertex_node[v] = n;
             }
+        if (any_collapsed) {
+            s.collapse_node.assign(s.vertex_node.size(), -1);
+            for (int n = 0; n < s.node_count(); ++n)
+                for (int v : collapsed[n]) {
+                    if (v < 0 || v > max_vertex)
+                        throw InputError("skeleton JSON: collapsed vertex " + std::to_string(v) +
+                                         " is owned by no node");
+                    if (s.collapse_node[v] >= 0)
+                        throw InputError("skeleton JSON: vertex " + std::to_string(v) +
+                                         " collapsed into two nodes");
+                    s.collapse_node[v] = n;
+                }
+            for (auto& c : collapsed) std::sort(c.begin(), c.end());
+            s.collapsed = std::move(collapsed);
+        }
     } catch (const nlohmann::json::exception& e) {
         throw InputError(std::string("skeleton JSON: ") + e.what());
     }

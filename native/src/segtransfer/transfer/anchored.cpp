@@ -195,7 +195,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
     VertexCloud cloud;
     for (int k = 0; k < ns; ++k)
         if (k < static_cast<int>(c.source_node_match.size()) && c.source_node_match[k] >= 0)
-            for (int v : ss.nodes[k].vertices)
+            for (int v : ss.collapsed_of(k))
                 if (v >= 0 && v < source.vertex_count() && labelled_vertex[v]) {
                     cloud.points.push_back(source.positions[v]);
                     cloud.vertex.push_back(v);
@@ -215,7 +215,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
         double best = std::numeric_limits<double>::infinity();
         int nearest = -1;
         for (int k : nodes)
-            for (int w : ss.nodes[k].vertices) {
+            for (int w : ss.collapsed_of(k)) {
                 if (w < 0 || w >= source.vertex_count() || !labelled_vertex[w]) continue;
                 const double d = (source.positions[w] - q).squaredNorm();
                 if (d < best) best = d, nearest = w;
@@ -223,7 +223,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
         return nearest;
     };
     auto node_of = [&](int v) {
-        const int n = v < static_cast<int>(ts.vertex_node.size()) ? ts.vertex_node[v] : -1;
+        const int n = ts.collapsed_into(v);
         return n >= 0 && n < nt ? anchor[n] : -1;
     };
     const auto areas = triangle_areas(target);
@@ -241,7 +241,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
             q += motion[a].apply(target.positions[v]);
             if (first < 0) {
                 first = a;
-                own_motion = a == ts.vertex_node[v];
+                own_motion = a == ts.collapsed_into(v);
             }
             ++count;
         }

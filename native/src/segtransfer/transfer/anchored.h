@@ -7,7 +7,8 @@
 //! node-owner labels (one label per node), a border can fall inside a node's ring of vertices
 //! where the source's border does, and a target node that matched
 //! nothing follows the motion of the nearest node that did (docs/stages/transfer.md,
-//! "Anchored labels").
+//! "Anchored labels"). A node's vertices here are those that collapsed into it
+//! (Skeleton::collapsed_of).
 
 #include "segtransfer/analysis/mesh_topology.h"
 #include "segtransfer/core/mesh.h"

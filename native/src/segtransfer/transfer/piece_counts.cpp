@@ -91,8 +91,7 @@ std::vector<int> triangle_links(const Mesh& mesh, const Skeleton& skeleton) {
         int link[3];
         for (int k = 0; k < 3; ++k) {
             const int v = mesh.triangles[t][k];
-            const int node = v < static_cast<int>(skeleton.vertex_node.size())
-                                 ? skeleton.vertex_node[v] : -1;
+            const int node = skeleton.collapsed_into(v);
             link[k] = node >= 0 ? node_link[node] : -1;
         }
         out[t] = link[1] == link[2] ? link[1] : link[0];

@@ -718,7 +718,8 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
         impl_->analysed = analyse_draws(working, options.analysis, options.skeleton,
                                         impl_->draw_count(), Progress(), report);
         for (const AnalysedMesh& a : impl_->analysed)
-            impl_->node_labels.push_back(majority_node_labels(a.skeleton, working, impl_->working_labels));
+            impl_->node_labels.push_back(majority_node_labels(a.skeleton, working, impl_->working_labels,
+                                                               NodeVertices::collapsed));
         report.data()["source_skeleton"] = {
             {"nodes", impl_->analysed[0].skeleton.node_count()},
             {"links", impl_->analysed[0].skeleton.links.size()}};

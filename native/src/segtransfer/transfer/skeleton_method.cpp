@@ -463,7 +463,7 @@ std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_an
     const int propagated = propagate_node_labels(ts, node_labels);
     std::vector<int> vertex_labels(target.positions.size(), kUnassigned);
     for (int v = 0; v < target.vertex_count(); ++v) {
-        const int n = ts.vertex_node[v];
+        const int n = ts.collapsed_into(v);
         if (n >= 0) vertex_labels[v] = node_labels[n];
     }
     auto labels = triangle_labels_from_vertices(target, vertex_labels);
@@ -478,7 +478,7 @@ std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_an
             source_labels.assign(source.triangle_count(), kUnassigned);
             for (int t = 0; t < source.triangle_count(); ++t) {
                 const int v = source.triangles[t][0];
-                const int n = v < static_cast<int>(ss.vertex_node.size()) ? ss.vertex_node[v] : -1;
+                const int n = ss.collapsed_into(v);
                 if (n >= 0 && n < static_cast<int>(source_node_labels.size())) source_labels[t] = source_node_labels[n];
             }
         }

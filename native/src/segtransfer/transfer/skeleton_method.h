@@ -2,7 +2,8 @@
 //! \file skeleton_method.h
 //! The `skeleton` method: analyse both meshes (thesis ch. 3), extract and match their skeletons
 //! (ch. 4), carry the source's part of every skeleton node to its matched target node, and label
-//! the target's surface from the nodes that own its vertices ("node-owner labels"). Then, with
+//! the target's surface from the nodes its vertices collapsed into ("node-owner labels";
+//! Skeleton::collapsed_of: the transfer reads the collapse, not the spread ownership). Then, with
 //! `refine_boundaries`, every source boundary is carried over by chapter 5 (association, link
 //! ratio by volumetric analysis, cutting regions, cylindrical parameterisation, snake) and the
 //! target is cut along the transferred boundaries; each piece takes the part of the skeleton

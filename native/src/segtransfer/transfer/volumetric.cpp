@@ -25,7 +25,7 @@ LinkProfile msp_gradient_profile(const Skeleton& skeleton, const std::vector<dou
     p.value.assign(n, std::numeric_limits<double>::quiet_NaN());
     for (int i = 0; i < n; ++i) {
         p.ratio[i] = length > 0 ? s[i] / length : 0.0;
-        const auto& owned = skeleton.nodes[nodes[i]].vertices;
+        const auto& owned = skeleton.collapsed_of(nodes[i]);
         if (owned.empty()) continue;
         double sum = 0.0;
         for (int v : owned) sum += gradient[v];
@@ -117,7 +117,7 @@ std::vector<MspBoundary> find_msp_boundaries(const Mesh& mesh, const MeshTopolog
 
     auto mark_triangles = [&](int from, int to, std::vector<char>& mark) {
         for (int i = std::max(0, from); i <= std::min(n - 1, to); ++i)
-            for (int v : skeleton.nodes[nodes[i]].vertices)
+            for (int v : skeleton.collapsed_of(nodes[i]))
                 for (int k = topo.vertex_triangle_start[v]; k < topo.vertex_triangle_start[v + 1]; ++k)
                     mark[topo.vertex_triangles[k]] = 1;
     };

@@ -35,7 +35,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(VolumetricOptions, smoothing_sig
 //! MSP gradient along one link, one sample per link node.
 struct LinkProfile {
     std::vector<double> ratio;     //!< link ratio of each node
-    std::vector<double> value;     //!< mean MSP gradient of the node's owned vertices (interpolated for nodes owning none)
+    std::vector<double> value;     //!< mean MSP gradient of the vertices that collapsed into the node (interpolated for nodes with none)
     std::vector<double> smoothed;  //!< Gaussian-smoothed value
     std::vector<int> maxima;       //!< positions along the link (node order) of the kept local maxima
 };
