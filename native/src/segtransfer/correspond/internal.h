@@ -42,6 +42,13 @@ struct SkeletonGraph {
 
 SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f);
 
+//! match_skeletons on graphs built before (build_graph; each keeps a pointer to its skeleton),
+//! so that one skeleton's graph serves several correspondences. Correspondence::seconds is the
+//! search's alone here.
+Correspondence match_graphs(const SkeletonGraph& gs, const SkeletonGraph& gt,
+                            const CorrespondOptions& options, const Progress& progress,
+                            Report& report);
+
 //! Half-links leaving a cluster of key nodes, links inside the cluster left out.
 std::vector<HalfLink> external_links(const SkeletonGraph& g, const std::vector<int>& cluster);
 

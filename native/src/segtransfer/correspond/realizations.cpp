@@ -1,6 +1,7 @@
 #include "segtransfer/correspond/realizations.h"
 
 #include "segtransfer/core/errors.h"
+#include "segtransfer/correspond/internal.h"
 
 #include <tbb/parallel_for.h>
 
@@ -132,21 +133,29 @@ RealizationsMatch match_realizations(const Mesh& source, const std::vector<Surfa
     for (const RealizationPairing& p : realization_pairings(draws, options.match_cross_realizations))
         out.realizations.push_back({p, {}, 1.0});
     const int n = static_cast<int>(out.realizations.size());
+    // Each draw's graph once (a draw serves two pairings), then the pairings' searches.
+    std::vector<correspond_detail::SkeletonGraph> gs(draws), gt(draws);
+    {
+        StageTimer timer(report, "correspond");
+        tbb::parallel_for(0, 2 * draws, [&](int k) {
+            if (k < draws) gs[k] = correspond_detail::build_graph(s[k].skeleton, s[k].functions);
+            else gt[k - draws] = correspond_detail::build_graph(t[k - draws].skeleton, t[k - draws].functions);
+        });
+    }
     std::vector<Report> reports(n);
     std::vector<std::exception_ptr> errors(n);
     MeanProgress parts(progress, n);
     tbb::parallel_for(0, n, [&](int k) {
         MatchRealization& r = out.realizations[k];
         try {
-            r.correspondence = match_skeletons(s[r.pairing.source].skeleton, s[r.pairing.source].functions,
-                                               t[r.pairing.target].skeleton, t[r.pairing.target].functions,
-                                               options, parts.part(k), reports[k]);
+            r.correspondence = correspond_detail::match_graphs(gs[r.pairing.source], gt[r.pairing.target],
+                                                               options, parts.part(k), reports[k]);
         } catch (...) {
             errors[k] = std::current_exception();
         }
     });
     for (const auto& e : errors)
-        if (e) std::rethrow_exception(e);  // match_skeletons fails only on cancellation or a bug
+        if (e) std::rethrow_exception(e);  // match_graphs fails only on cancellation or a bug
     if (n > 1) {
         std::vector<std::vector<Vec3>> carried(n);
         tbb::parallel_for(0, n, [&](int k) {

@@ -682,10 +682,13 @@ Correspondence Search::run() {
 
 }  // namespace
 
-Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& fs,
-                               const Skeleton& target, const SurfaceFunctions& ft,
-                               const CorrespondOptions& options, const Progress& progress,
-                               Report& report) {
+namespace correspond_detail {
+
+Correspondence match_graphs(const SkeletonGraph& gs, const SkeletonGraph& gt,
+                            const CorrespondOptions& options, const Progress& progress,
+                            Report& report) {
+    const Skeleton& source = *gs.s;
+    const Skeleton& target = *gt.s;
     if (!(options.max_length_ratio == 0.0 || options.max_length_ratio >= 1.0))
         throw InputError("correspond.max_length_ratio must be 0 (off) or >= 1");
     if (!(options.spur_length >= 0.0)) throw InputError("correspond.spur_length must be >= 0");
@@ -707,8 +710,6 @@ Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& f
         for (size_t l = 0; l < source.links.size(); ++l) c.unmatched_source_links.push_back(static_cast<int>(l));
         for (size_t l = 0; l < target.links.size(); ++l) c.unmatched_target_links.push_back(static_cast<int>(l));
     } else {
-        const SkeletonGraph gs = build_graph(source, fs);
-        const SkeletonGraph gt = build_graph(target, ft);
         Search search(gs, gt, options, progress, report);
         c = search.run();
     }
@@ -717,6 +718,24 @@ Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& f
     report.set_counter("correspond.leaves", c.leaves);
     report.set_counter("correspond.node_pairs", static_cast<double>(c.node_pairs.size()));
     report.set_counter("correspond.link_pairs", static_cast<double>(c.link_pairs.size()));
+    return c;
+}
+
+}  // namespace correspond_detail
+
+Correspondence match_skeletons(const Skeleton& source, const SurfaceFunctions& fs,
+                               const Skeleton& target, const SurfaceFunctions& ft,
+                               const CorrespondOptions& options, const Progress& progress,
+                               Report& report) {
+    const auto t0 = Clock::now();
+    SkeletonGraph gs, gt;
+    {
+        StageTimer timer(report, "correspond");
+        gs = build_graph(source, fs);
+        gt = build_graph(target, ft);
+    }
+    Correspondence c = correspond_detail::match_graphs(gs, gt, options, progress, report);
+    c.seconds = std::chrono::duration<double>(Clock::now() - t0).count();  // the graphs too
     return c;
 }
 
