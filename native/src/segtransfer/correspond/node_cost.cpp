@@ -25,27 +25,26 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
     g.node_agd.assign(n, 0.0);
     g.node_msp.assign(n, 0.0);
     std::vector<char> known(n, 0);
-    // The means are summed in value order, so that they do not depend on the mesh's vertex
-    // numbering (a renumbered mesh gives the same skeleton, and then the same costs).
-    std::vector<double> agds, msps;
-    auto sorted_sum = [](std::vector<double>& x) {
-        std::sort(x.begin(), x.end());
-        double sum = 0.0;
-        for (double y : x) sum += y;
-        return sum;
-    };
+    // The means are summed in fixed point (AGD in units of 2^-32, MSP in 2^-32 of the bounding-box
+    // diagonal), so that they do not depend on the mesh's vertex numbering (a renumbered mesh
+    // gives the same skeleton, and then the same costs) and cost no sort. MSP values beyond 16
+    // diagonals (none on a valid slice) are clamped, which keeps the sums far from overflow.
+    const double agd_unit = std::ldexp(1.0, -32);
+    const double diagonal = f.topology.bbox_diagonal > 0.0 ? f.topology.bbox_diagonal : 1.0;
+    const double msp_unit = std::ldexp(diagonal, -32);
     for (int i = 0; i < n; ++i) {
-        agds.clear();
-        msps.clear();
+        long long agd_units = 0, msp_units = 0;
+        int count = 0;
         for (int v : s.collapsed_of(i)) {
             if (v < 0 || v >= vertex_count || !std::isfinite(f.agd[v])) continue;
-            agds.push_back(f.agd[v]);
-            msps.push_back(std::isfinite(f.msp[v]) ? f.msp[v] : 0.0);
+            agd_units += std::llround(std::clamp(f.agd[v], 0.0, 1.0) / agd_unit);
+            const double msp = std::isfinite(f.msp[v]) ? std::clamp(f.msp[v], 0.0, 16.0 * diagonal) : 0.0;
+            msp_units += std::llround(msp / msp_unit);
+            ++count;
         }
-        const int count = static_cast<int>(agds.size());
         if (count > 0) {
-            g.node_agd[i] = sorted_sum(agds) / count;
-            g.node_msp[i] = sorted_sum(msps) / count;
+            g.node_agd[i] = static_cast<double>(agd_units) * agd_unit / count;
+            g.node_msp[i] = static_cast<double>(msp_units) * msp_unit / count;
             known[i] = 1;
         }
     }
