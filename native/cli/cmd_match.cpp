@@ -110,7 +110,8 @@ SkeletonModel load_skeleton_model(const fs::path& psb, const std::string& catego
     }
     const std::vector<int> triangle_labels = triangle_labels_from_polygons(m.d.mesh, ids);
     for (const SurfaceSkeleton& draw : m.d.draws)
-        m.node_labels.push_back(majority_node_labels(draw.skeleton, m.d.mesh, triangle_labels, NodeVertices::owned));
+        m.node_labels.push_back(
+            majority_node_labels(draw.skeleton, m.d.mesh, triangle_labels, NodeVertices::owned));
     return m;
 }
 

@@ -460,11 +460,11 @@ TEST(SkeletonSecondOpinion, KeepsTheRealizationWhosePartAreasAndThicknessesAreNe
         };
         const AnalysedMesh s = analysis(source, source_flipped), t = analysis(posed, !source_flipped);
         const auto& tri = source_triangle_labels;
+        const auto node_labels = majority_node_labels(s.skeleton, source, tri, NodeVertices::collapsed);
         Report r;
         return polygon_labels_from_triangles(
-            posed, transfer_by_skeleton(source, s, tri, majority_node_labels(s.skeleton, source, tri, NodeVertices::collapsed),
-                                        posed, t, defaults.correspond, defaults.skeleton_transfer,
-                                        Progress(), r));
+            posed, transfer_by_skeleton(source, s, tri, node_labels, posed, t, defaults.correspond,
+                                        defaults.skeleton_transfer, Progress(), r));
     };
     const std::vector<std::vector<int>> realizations = {first.labels, second.labels, mixed(false),
                                                         mixed(true)};

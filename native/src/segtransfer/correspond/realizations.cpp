@@ -138,8 +138,8 @@ RealizationsMatch match_realizations(const Mesh& source, const std::vector<Surfa
     {
         StageTimer timer(report, "correspond");
         tbb::parallel_for(0, 2 * draws, [&](int k) {
-            if (k < draws) gs[k] = correspond_detail::build_graph(s[k].skeleton, s[k].functions);
-            else gt[k - draws] = correspond_detail::build_graph(t[k - draws].skeleton, t[k - draws].functions);
+            const SurfaceSkeleton& d = k < draws ? s[k] : t[k - draws];
+            (k < draws ? gs[k] : gt[k - draws]) = correspond_detail::build_graph(d.skeleton, d.functions);
         });
     }
     std::vector<Report> reports(n);
@@ -148,8 +148,8 @@ RealizationsMatch match_realizations(const Mesh& source, const std::vector<Surfa
     tbb::parallel_for(0, n, [&](int k) {
         MatchRealization& r = out.realizations[k];
         try {
-            r.correspondence = correspond_detail::match_graphs(gs[r.pairing.source], gt[r.pairing.target],
-                                                               options, parts.part(k), reports[k]);
+            r.correspondence = correspond_detail::match_graphs(
+                gs[r.pairing.source], gt[r.pairing.target], options, parts.part(k), reports[k]);
         } catch (...) {
             errors[k] = std::current_exception();
         }

@@ -395,49 +395,6 @@ int complete_extremities(Work& w, const Mesh& mesh, const SurfaceFunctions& f, d
     return added;
 }
 
-// End nodes hand each of their vertices to the nearest (by shrunk point) of themselves and the
-// first `hand_over` nodes of each of their rebuilt chains (0: every inner node).
-void hand_over_ends(Work& w, const std::vector<std::vector<int>>& rebuilt, int hand_over,
-                    bool terminals_hand_over) {
-    const std::vector<Vec3>& q = *w.shrunk;
-    std::vector<std::vector<int>> near(w.size());
-    for (const auto& nodes : rebuilt) {
-        // hand_over 0: every inner node of the chain (the other end keeps its own)
-        const size_t whole = nodes.size() > 2 ? nodes.size() - 2 : nodes.size() - 1;
-        const size_t reach = hand_over > 0 ? std::min<size_t>(hand_over, nodes.size() - 1) : whole;
-        for (size_t i = 1; i <= reach; ++i) near[nodes.front()].push_back(nodes[i]);
-        for (size_t i = 1; i <= reach; ++i) near[nodes.back()].push_back(nodes[nodes.size() - 1 - i]);
-    }
-    for (int e = 0; e < static_cast<int>(near.size()); ++e) {
-        // Terminals keep theirs: the tip vertices are what a terminal stands for.
-        if (near[e].empty() || !w.alive[e] || (w.degree(e) == 1 && !terminals_hand_over)) continue;
-        std::vector<int> keep;
-        for (int v : w.g.owned[e]) {
-            int best = e;
-            double best_d = (w.g.position[e] - q[v]).squaredNorm();
-            for (int x : near[e]) {
-                const double d = (w.g.position[x] - q[v]).squaredNorm();
-                if (d < best_d) best_d = d, best = x;
-            }
-            if (best == e) keep.push_back(v);
-            else w.g.owned[best].push_back(v);
-        }
-        if (keep.empty() && !w.g.owned[e].empty()) {  // a junction keeps at least one vertex
-            const int v = w.g.owned[e].front();
-            for (int x : near[e]) {
-                auto& o = w.g.owned[x];
-                auto it = std::find(o.begin(), o.end(), v);
-                if (it != o.end()) {
-                    o.erase(it);
-                    break;
-                }
-            }
-            keep.push_back(v);
-        }
-        w.g.owned[e] = std::move(keep);
-    }
-}
-
 // Rebuilds every chain with nodes about `spacing` apart along its polyline (the ends stay) and
 // gives each mesh vertex of the chain's inner nodes to the new node nearest to its shrunk point;
 // the vertices of an end node may move to the nearest of the first nodes of its chains. This
@@ -493,7 +450,43 @@ void resample_chains(Work& w, double spacing, int hand_over, bool terminals_hand
         }
         rebuilt.push_back(std::move(nodes));
     }
-    hand_over_ends(w, rebuilt, hand_over, terminals_hand_over);
+    // End nodes may hand vertices to the first few nodes of their chains.
+    std::vector<std::vector<int>> near(w.size());
+    for (const auto& nodes : rebuilt) {
+        // hand_over 0: every inner node of the chain (the other end keeps its own)
+        const size_t whole = nodes.size() > 2 ? nodes.size() - 2 : nodes.size() - 1;
+        const size_t reach = hand_over > 0 ? std::min<size_t>(hand_over, nodes.size() - 1) : whole;
+        for (size_t i = 1; i <= reach; ++i) near[nodes.front()].push_back(nodes[i]);
+        for (size_t i = 1; i <= reach; ++i) near[nodes.back()].push_back(nodes[nodes.size() - 1 - i]);
+    }
+    for (int e = 0; e < static_cast<int>(near.size()); ++e) {
+        // Terminals keep theirs: the tip vertices are what a terminal stands for.
+        if (near[e].empty() || !w.alive[e] || (w.degree(e) == 1 && !terminals_hand_over)) continue;
+        std::vector<int> keep;
+        for (int v : w.g.owned[e]) {
+            int best = e;
+            double best_d = (w.g.position[e] - q[v]).squaredNorm();
+            for (int x : near[e]) {
+                const double d = (w.g.position[x] - q[v]).squaredNorm();
+                if (d < best_d) best_d = d, best = x;
+            }
+            if (best == e) keep.push_back(v);
+            else w.g.owned[best].push_back(v);
+        }
+        if (keep.empty() && !w.g.owned[e].empty()) {  // a junction keeps at least one vertex
+            const int v = w.g.owned[e].front();
+            for (int x : near[e]) {
+                auto& o = w.g.owned[x];
+                auto it = std::find(o.begin(), o.end(), v);
+                if (it != o.end()) {
+                    o.erase(it);
+                    break;
+                }
+            }
+            keep.push_back(v);
+        }
+        w.g.owned[e] = std::move(keep);
+    }
 }
 
 // SkeletonOptions::spread_ownership: every vertex goes to the nearest (by shrunk point) of its
@@ -545,7 +538,8 @@ void smooth_chains(Work& w, int iterations) {
 
 Skeleton finish(const Work& w, int vertex_count) {
     Skeleton s;
-    // Radius: from the owned vertices; a node without any takes its neighbours' mean.
+    // Radius: from the vertices that collapsed into the node; a node without any takes its
+    // neighbours' mean.
     std::vector<double> radius(w.size(), -1.0);
     for (int a = 0; a < w.size(); ++a)
         if (w.alive[a] && !w.collapsed_of(a).empty()) radius[a] = w.radius(a);
