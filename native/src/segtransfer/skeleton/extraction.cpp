@@ -498,7 +498,9 @@ void spread_ownership(Work& w) {
     w.collapsed = w.g.owned;
     std::vector<std::vector<int>> near(w.size());
     for (const auto& ch : build_chains(w))
-        for (int x : ch) near[x].insert(near[x].end(), ch.begin(), ch.end());
+        for (int x : ch)
+            for (int y : ch)
+                if (w.degree(y) != 1 || y == x) near[x].push_back(y);  // a terminal takes none
     std::vector<std::vector<int>> owned(w.size());
     for (int a = 0; a < w.size(); ++a) {
         if (!w.alive[a] || w.collapsed[a].empty()) continue;
