@@ -3,6 +3,7 @@ over the translucent mesh, and no temporary file left behind."""
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import tempfile
@@ -100,7 +101,7 @@ def test_ownership_picture_and_its_node_per_triangle(cli, mesh_file, tmp_path):
     out, png = tmp_path / "s.json", tmp_path / "own.png"
     subprocess.run([cli, "skeleton", str(mesh_file), "--out", str(out)], check=True,
                    capture_output=True, timeout=120)
-    skeleton = __import__("json").loads(out.read_text())
+    skeleton = json.loads(out.read_text())
     owned = sum(len(n["vertices"]) for n in skeleton["nodes"])
     run = subprocess.run([sys.executable, str(OWNERSHIP), str(png), str(mesh_file), str(out)],
                          capture_output=True, text=True, timeout=120)

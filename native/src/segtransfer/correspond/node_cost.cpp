@@ -11,6 +11,19 @@
 
 namespace segtransfer::correspond_detail {
 
+namespace {
+
+// A sum that does not depend on the order of its terms (so not on the mesh's vertex numbering)
+// and needs no sort: each term rounded to a whole number of `unit`s, the units summed as integers.
+struct FixedPointSum {
+    double unit;
+    long long units = 0;
+    void add(double x) { units += std::llround(x / unit); }
+    double value() const { return static_cast<double>(units) * unit; }
+};
+
+}  // namespace
+
 std::vector<int> SkeletonGraph::chain(const HalfLink& h) const {
     std::vector<int> c = s->links[h.link].nodes;
     if (!h.forward) std::reverse(c.begin(), c.end());
@@ -26,25 +39,24 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
     g.node_msp.assign(n, 0.0);
     std::vector<char> known(n, 0);
     // The means are summed in fixed point (AGD in units of 2^-32, MSP in 2^-32 of the bounding-box
-    // diagonal), so that they do not depend on the mesh's vertex numbering (a renumbered mesh
-    // gives the same skeleton, and then the same costs) and cost no sort. MSP values beyond 16
-    // diagonals (none on a valid slice) are clamped, which keeps the sums far from overflow.
+    // diagonal): a renumbered mesh gives the same skeleton, and then the same costs. MSP values
+    // beyond 16 diagonals (none on a valid slice) are clamped, which keeps the sums far from
+    // overflow.
     const double agd_unit = std::ldexp(1.0, -32);
     const double diagonal = f.topology.bbox_diagonal > 0.0 ? f.topology.bbox_diagonal : 1.0;
     const double msp_unit = std::ldexp(diagonal, -32);
     for (int i = 0; i < n; ++i) {
-        long long agd_units = 0, msp_units = 0;
+        FixedPointSum agd{agd_unit}, msp{msp_unit};
         int count = 0;
         for (int v : s.collapsed_of(i)) {
             if (v < 0 || v >= vertex_count || !std::isfinite(f.agd[v])) continue;
-            agd_units += std::llround(std::clamp(f.agd[v], 0.0, 1.0) / agd_unit);
-            const double msp = std::isfinite(f.msp[v]) ? std::clamp(f.msp[v], 0.0, 16.0 * diagonal) : 0.0;
-            msp_units += std::llround(msp / msp_unit);
+            agd.add(std::clamp(f.agd[v], 0.0, 1.0));
+            msp.add(std::isfinite(f.msp[v]) ? std::clamp(f.msp[v], 0.0, 16.0 * diagonal) : 0.0);
             ++count;
         }
         if (count > 0) {
-            g.node_agd[i] = static_cast<double>(agd_units) * agd_unit / count;
-            g.node_msp[i] = static_cast<double>(msp_units) * msp_unit / count;
+            g.node_agd[i] = agd.value() / count;
+            g.node_msp[i] = msp.value() / count;
             known[i] = 1;
         }
     }
@@ -110,13 +122,12 @@ SkeletonGraph build_graph(const Skeleton& s, const SurfaceFunctions& f) {
                  : n > 0                        ? (hi - lo).norm()
                                                 : 1.0;
     if (!(g.diagonal > 0.0)) g.diagonal = 1.0;
-    // The area summed in fixed point (units of diagonal^2 / 2^40), so that the sum does not
-    // depend on the vertex order (a renumbered mesh gives the same scale) and costs no sort.
-    const double unit = std::ldexp(g.diagonal * g.diagonal, -40);
-    long long units = 0;
+    // The area in fixed point too (units of diagonal^2 / 2^40): a renumbered mesh gives the same
+    // scale.
+    FixedPointSum area_sum{std::ldexp(g.diagonal * g.diagonal, -40)};
     for (double a : f.vertex_areas)
-        if (a > 0.0 && a < 1024.0 * g.diagonal * g.diagonal) units += std::llround(a / unit);
-    const double area = static_cast<double>(units) * unit;
+        if (a > 0.0 && a < 1024.0 * g.diagonal * g.diagonal) area_sum.add(a);
+    const double area = area_sum.value();
     g.scale = area > 0.0 && std::isfinite(area) ? std::sqrt(area) : g.diagonal;
     return g;
 }

@@ -62,6 +62,17 @@ struct Work {
     const std::vector<int>& collapsed_of(int a) const {
         return a < static_cast<int>(collapsed.size()) ? collapsed[a] : g.owned[a];
     }
+    //! Of `first` and `others`, the node nearest to point p (the first of equals; `first` when
+    //! no other is strictly nearer).
+    int nearest_node(const Vec3& p, int first, const std::vector<int>& others) const {
+        int best = first;
+        double best_d = (g.position[first] - p).squaredNorm();
+        for (int x : others) {
+            const double d = (g.position[x] - p).squaredNorm();
+            if (d < best_d) best_d = d, best = x;
+        }
+        return best;
+    }
     double radius(int a) const {
         double s = 0.0;
         for (int v : collapsed_of(a)) s += f->local_radius(v);
@@ -439,15 +450,7 @@ void resample_chains(Work& w, double spacing, int hand_over, bool terminals_hand
         nodes.push_back(ch.back());
         for (size_t i = 1; i < nodes.size(); ++i) w.link(nodes[i - 1], nodes[i]);
         // Nearest node of the new chain for every pooled vertex.
-        for (int v : pool) {
-            int best = nodes.front();
-            double best_d = std::numeric_limits<double>::infinity();
-            for (int x : nodes) {
-                const double d = (w.g.position[x] - q[v]).squaredNorm();
-                if (d < best_d) best_d = d, best = x;
-            }
-            w.g.owned[best].push_back(v);
-        }
+        for (int v : pool) w.g.owned[w.nearest_node(q[v], nodes.front(), nodes)].push_back(v);
         rebuilt.push_back(std::move(nodes));
     }
     // End nodes may hand vertices to the first few nodes of their chains.
@@ -464,12 +467,7 @@ void resample_chains(Work& w, double spacing, int hand_over, bool terminals_hand
         if (near[e].empty() || !w.alive[e] || (w.degree(e) == 1 && !terminals_hand_over)) continue;
         std::vector<int> keep;
         for (int v : w.g.owned[e]) {
-            int best = e;
-            double best_d = (w.g.position[e] - q[v]).squaredNorm();
-            for (int x : near[e]) {
-                const double d = (w.g.position[x] - q[v]).squaredNorm();
-                if (d < best_d) best_d = d, best = x;
-            }
+            const int best = w.nearest_node(q[v], e, near[e]);
             if (best == e) keep.push_back(v);
             else w.g.owned[best].push_back(v);
         }
@@ -490,8 +488,8 @@ void resample_chains(Work& w, double spacing, int hand_over, bool terminals_hand
 }
 
 // SkeletonOptions::spread_ownership: every vertex goes to the nearest (by shrunk point) of its
-// node and the nodes of the links through that node; a node that owned vertices keeps its
-// nearest one. What the hand-over left is kept in w.collapsed, for the radii and
+// node and the nodes of the links through that node, terminals excepted (a terminal takes no
+// other node's vertices); a node that owned vertices keeps its nearest one. What the hand-over left is kept in w.collapsed, for the radii and
 // Skeleton::collapsed.
 void spread_ownership(Work& w) {
     const std::vector<Vec3>& q = *w.shrunk;
@@ -510,16 +508,7 @@ void spread_ownership(Work& w) {
             const double da = (w.g.position[a] - q[v]).squaredNorm();
             if (da < kept_d) kept_d = da, kept = v;
         }
-        for (int v : w.collapsed[a]) {
-            int best = a;
-            double best_d = (w.g.position[a] - q[v]).squaredNorm();
-            if (v != kept)
-                for (int x : near[a]) {
-                    const double d = (w.g.position[x] - q[v]).squaredNorm();
-                    if (d < best_d) best_d = d, best = x;
-                }
-            owned[best].push_back(v);
-        }
+        for (int v : w.collapsed[a]) owned[v == kept ? a : w.nearest_node(q[v], a, near[a])].push_back(v);
     }
     w.g.owned = std::move(owned);
 }

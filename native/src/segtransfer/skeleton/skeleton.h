@@ -26,7 +26,7 @@ struct SkeletonOptions {
     double loop_min_perimeter = 3.0;     //!< a loop shorter than this x 2 pi x its mean radius is contraction noise and is cut
     int hand_over = 3;                   //!< after resampling, a junction may hand its vertices to this many nodes of each of its chains (the nearest by shrunk point); 0 = every inner node of the chain
     bool terminals_hand_over = false;    //!< terminals may hand theirs over too (false: a terminal keeps every vertex it collapsed)
-    bool spread_ownership = true;        //!< after smoothing, each vertex is owned by the node nearest to its shrunk point among its collapse node and the nodes of that node's links, so inner link nodes own vertices too (SkeletonNode::vertices); false: the owners are the collapse nodes
+    bool spread_ownership = true;        //!< after smoothing, each vertex is owned by the node nearest to its shrunk point among its collapse node and the nodes of that node's links, terminals excepted (a terminal takes no other node's vertices), so inner link nodes own vertices too (SkeletonNode::vertices); false: the owners are the collapse nodes
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonOptions, shrink_smoothing_iterations, shape_weight,
                                                 sampling_weight, node_spacing, prune_protrusion,
@@ -37,7 +37,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonOptions, shrink_smoothin
 //! A skeleton node: a point inside the solid with the mesh vertices it stands for.
 struct SkeletonNode {
     Vec3 position = Vec3::Zero();
-    double radius = 0.0;        //!< local MSP radius: mean SurfaceFunctions::local_radius of the owned vertices
+    double radius = 0.0;        //!< local MSP radius: mean SurfaceFunctions::local_radius of the vertices that collapsed into it (Skeleton::collapsed_of)
     std::vector<int> vertices;  //!< owned mesh vertices (0-based, ascending): the surface the node stands for
 };
 

@@ -108,25 +108,26 @@ Skeleton skeleton_from_json(const nlohmann::json& j) {
             std::sort(nb.begin(), nb.end());
             nb.erase(std::unique(nb.begin(), nb.end()), nb.end());
         }
-        s.vertex_node.assign(max_vertex + 1, -1);
-        for (int n = 0; n < s.node_count(); ++n)
-            for (int v : s.nodes[n].vertices) {
-                if (s.vertex_node[v] >= 0)
-                    throw InputError("skeleton JSON: vertex " + std::to_string(v) + " has two nodes");
-                s.vertex_node[v] = n;
-            }
-        if (any_collapsed) {
-            s.collapse_node.assign(s.vertex_node.size(), -1);
+        // Mesh vertex -> node, from each node's list; a vertex in two lists is an error.
+        auto node_of_vertex = [&](const auto& list_of, const std::string& twice) {
+            std::vector<int> node(max_vertex + 1, -1);
             for (int n = 0; n < s.node_count(); ++n)
-                for (int v : collapsed[n]) {
+                for (int v : list_of(n)) {
                     if (v < 0 || v > max_vertex)
-                        throw InputError("skeleton JSON: collapsed vertex " + std::to_string(v) +
-                                         " is owned by no node");
-                    if (s.collapse_node[v] >= 0)
                         throw InputError("skeleton JSON: vertex " + std::to_string(v) +
-                                         " collapsed into two nodes");
-                    s.collapse_node[v] = n;
+                                         " is owned by no node");
+                    if (node[v] >= 0)
+                        throw InputError("skeleton JSON: vertex " + std::to_string(v) + twice);
+                    node[v] = n;
                 }
+            return node;
+        };
+        using List = const std::vector<int>&;
+        s.vertex_node = node_of_vertex([&](int n) -> List { return s.nodes[n].vertices; },
+                                       " has two nodes");
+        if (any_collapsed) {
+            s.collapse_node = node_of_vertex([&](int n) -> List { return collapsed[n]; },
+                                             " collapsed into two nodes");
             for (auto& c : collapsed) std::sort(c.begin(), c.end());
             s.collapsed = std::move(collapsed);
         }
