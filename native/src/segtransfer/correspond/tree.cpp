@@ -6,13 +6,16 @@
 #include "segtransfer/correspond/internal.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 #include <string>
+#include <tuple>
 
 namespace segtransfer {
 
@@ -47,6 +50,28 @@ struct State {
 
 using Clock = std::chrono::steady_clock;
 
+// What the link correspondence at a pending node pair depends on: the two clusters, their links
+// still free, the links the search arrived by and the rotation it brings. Sibling branches of the
+// tree meet the same node pair in the same situation again and again.
+struct ExpandKey {
+    std::vector<int> s, t;
+    std::vector<int> s_free, t_free;
+    std::array<int, 4> in{};
+    bool has_rotation = false;
+    std::array<double, 9> rotation{};
+    bool operator<(const ExpandKey& o) const {
+        return std::tie(s, t, s_free, t_free, in, has_rotation, rotation) <
+               std::tie(o.s, o.t, o.s_free, o.t_free, o.in, o.has_rotation, o.rotation);
+    }
+};
+
+// The link sides and link correspondences of one ExpandKey.
+struct Expanded {
+    LinkSide s, t;
+    std::vector<Assignment> options;
+    bool fallback = false, truncated = false;
+};
+
 class Search {
 public:
     Search(const SkeletonGraph& gs, const SkeletonGraph& gt, const CorrespondOptions& o,
@@ -69,6 +94,7 @@ private:
     bool fallback_warned_ = false;
     double max_node_ = 0.0, max_link_ = 0.0;
     std::vector<State> leaves_;
+    std::map<ExpandKey, Expanded> expanded_;  // memo of expand's link matching (same results)
 
     double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
     bool budget_left() {
@@ -87,6 +113,7 @@ private:
     bool cluster_link_pair(const State& st, int id, PathMatch& out) const;
     void next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int from_pair, double cost,
                    double angle, const Eigen::Matrix3d& rotation);
+    const Expanded& link_options(const State& st, const Pending& p);
     void expand(State st, std::vector<State>& dfs);
     Correspondence result(const State& st) const;
 };
@@ -285,16 +312,37 @@ LinkSide link_side(const SkeletonGraph& g, const std::vector<int>& cluster,
     return side;
 }
 
+const Expanded& Search::link_options(const State& st, const Pending& p) {
+    ExpandKey key;
+    key.s = p.s;
+    key.t = p.t;
+    for (const HalfLink& h : external_links(gs_, p.s))
+        if (!st.s_link_used[h.link]) key.s_free.push_back(h.link);
+    for (const HalfLink& h : external_links(gt_, p.t))
+        if (!st.t_link_used[h.link]) key.t_free.push_back(h.link);
+    if (p.has_in) key.in = {p.s_in.link, p.s_in.forward, p.t_in.link, p.t_in.forward};
+    else key.in = {-1, 0, -1, 0};
+    key.has_rotation = p.has_rotation;
+    if (p.has_rotation) std::copy(p.rotation.data(), p.rotation.data() + 9, key.rotation.begin());
+    auto it = expanded_.find(key);
+    if (it != expanded_.end()) return it->second;
+    Expanded e;
+    e.s = link_side(gs_, p.s, st.s_link_used, p, true, o_);
+    e.t = link_side(gt_, p.t, st.t_link_used, p, false, o_);
+    if (!e.s.links.empty() && !e.t.links.empty())
+        e.options = match_links(e.s, e.t, o_, p.has_rotation ? &p.rotation : nullptr, e.fallback,
+                                e.truncated);
+    return expanded_.emplace(std::move(key), std::move(e)).first->second;
+}
+
 void Search::expand(State st, std::vector<State>& dfs) {
     const Pending p = st.stack.back();
     st.stack.pop_back();
-    const LinkSide s = link_side(gs_, p.s, st.s_link_used, p, true, o_);
-    const LinkSide t = link_side(gt_, p.t, st.t_link_used, p, false, o_);
-    bool fallback = false, truncated = false;
-    std::vector<Assignment> options =
-        s.links.empty() || t.links.empty() ? std::vector<Assignment>{}
-                                           : match_links(s, t, o_, p.has_rotation ? &p.rotation : nullptr,
-                                                         fallback, truncated);
+    const Expanded& e = link_options(st, p);
+    const LinkSide& s = e.s;
+    const LinkSide& t = e.t;
+    const bool fallback = e.fallback, truncated = e.truncated;
+    const std::vector<Assignment>& options = e.options;
     if (truncated && !stopped_) {
         stopped_ = true;
         report_.warn("correspond_stopped_early",
