@@ -169,9 +169,9 @@ TEST(CorrespondShapes, TheKeptRealizationGetsAtLeastTheLinksTheFirstDoes) {
                                                         kept.correspondence);
             links += a.links, links_kept += b.links, right_first += a.right, right_kept += b.right;
             swaps_kept += b.swaps;
-            std::printf("%s variant %d: first %d/%d, kept '%s' %d/%d (%d swaps)\n",
+            std::printf("%s variant %d: first %d/%d, kept '%s' %d/%d (%d swaps)%s\n",
                         fixtures::body_name(base.body), v, a.right, a.links, kept.pairing.name.c_str(),
-                        b.right, b.links, b.swaps);
+                        b.right, b.links, b.swaps, b.text.c_str());
         }
     }
     std::printf("generated shapes: first %d/%d, kept %d/%d links right, %d swaps\n", right_first,
