@@ -1,6 +1,7 @@
 // Micro-benchmark of the skeleton correspondence alone (correspond/realizations.h): the eight
 // realizations and their consensus for every pair of a benchmark category, the analyses done
-// once beforehand. Goal (issue 11, docs/stages/correspond.md): <= 30 ms a pair on typical
+// once beforehand; wall time, and CPU time of every thread (the "CPU" column; the realizations run
+// in parallel). Goal (issue 11, docs/stages/correspond.md): <= 30 ms a pair on typical
 // skeletons. Needs the benchmark unpacked in build/psb; the analyses take a few seconds per
 // mesh before the first iteration.
 //
@@ -75,7 +76,7 @@ void BM_MatchPsbArmadillo(benchmark::State& state) { match_category(state, "Arma
 void BM_MatchPsbHuman(benchmark::State& state) { match_category(state, "Human", 1); }
 
 #define MATCH_BENCH(fn) \
-    BENCHMARK(fn)->Unit(benchmark::kMillisecond)->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true)
+    BENCHMARK(fn)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Repetitions(5)->ReportAggregatesOnly(true)
 
 MATCH_BENCH(BM_MatchPsbArmadillo);
 MATCH_BENCH(BM_MatchPsbHuman);
