@@ -874,6 +874,7 @@ TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
         const TargetResult r = transfer_two_draws(pair, "auto", [&](TransferOptions& o) {
             o.skeleton_transfer.vote_temperature = 1e6;  // every realization votes
             o.auto_method.matched_by_voters = by_voters;
+            o.auto_method.matched_by_ownership = false;  // the shares read below: matched_share
         });
         ASSERT_TRUE(r.ok);
         const auto& so = r.report.data().at("skeleton_second_opinion");
@@ -894,6 +895,39 @@ TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
         EXPECT_NEAR(skel.at("matched_share").get<double>(), by_voters ? best : kept, 1e-12);
     }
     EXPECT_TRUE(AutoOptions{}.matched_by_voters);
+}
+
+TEST(SkeletonSecondOpinion, AutoCountsMatchedNodesByOwnershipWhenAsked) {
+    // auto.matched_by_ownership: a target node counts as matched when its source node owns a
+    // labelled vertex (link nodes that nothing collapsed into count too); the rules read the
+    // voters' largest such share. Off: only source nodes with labelled collapsed vertices count.
+    const PosedPair pair = posed_pair();
+    for (const bool by_ownership : {true, false}) {
+        const TargetResult r = transfer_two_draws(pair, "auto", [&](TransferOptions& o) {
+            o.skeleton_transfer.vote_temperature = 1e6;  // every realization votes
+            o.auto_method.matched_by_ownership = by_ownership;
+        });
+        ASSERT_TRUE(r.ok);
+        const auto& so = r.report.data().at("skeleton_second_opinion");
+        double nodes = -1, owned = -1;
+        for (size_t i = 0; i < so.at("realizations").size(); ++i) {
+            const double n = so.at("matched_share")[i].get<double>();
+            const double o = so.at("matched_owned_share")[i].get<double>();
+            EXPECT_GE(o, n - 1e-12);  // here every node that collapsed a labelled vertex owns one
+            EXPECT_LE(o, 1.0);
+            nodes = std::max(nodes, n);
+            owned = std::max(owned, o);
+        }
+        EXPECT_GT(owned, nodes + 0.05);  // the two countings differ here
+        EXPECT_NEAR(r.report.data().at("auto").at("skeleton").at("matched_share").get<double>(),
+                    by_ownership ? owned : nodes, 1e-12);
+    }
+    EXPECT_TRUE(AutoOptions{}.matched_by_ownership);
+    const nlohmann::json st = {{"target_nodes", 10}, {"target_nodes_matched", 4},
+                               {"target_nodes_matched_owned", 9}};
+    EXPECT_DOUBLE_EQ(matched_share_of(st), 0.4);
+    EXPECT_DOUBLE_EQ(matched_share_of(st, true), 0.9);
+    EXPECT_DOUBLE_EQ(matched_share_of({{"target_nodes", 0}}, true), -1.0);
 }
 
 TEST(SkeletonSecondOpinion, TheMatchedShareTellsApartRealizationsWhosePartsMeasureAlike) {

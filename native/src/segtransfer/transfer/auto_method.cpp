@@ -233,9 +233,10 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                             number(areas) + " from the source's" + nearest_realization + ")"};
 }
 
-double matched_share_of(const nlohmann::json& skeleton_transfer) {
+double matched_share_of(const nlohmann::json& skeleton_transfer, bool by_ownership) {
     const double nodes = skeleton_transfer.value("target_nodes", 0.0);
-    return nodes > 0 ? skeleton_transfer.value("target_nodes_matched", 0.0) / nodes : -1.0;
+    const char* key = by_ownership ? "target_nodes_matched_owned" : "target_nodes_matched";
+    return nodes > 0 ? skeleton_transfer.value(key, 0.0) / nodes : -1.0;
 }
 
 double anchored_residual_of(const nlohmann::json& skeleton_transfer) {
@@ -251,7 +252,8 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
     nlohmann::json distances = nlohmann::json::array(), names = nlohmann::json::array(),
                    thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
                    leaf_costs = nlohmann::json::array(), consensus = nlohmann::json::array(),
-                   layouts = nlohmann::json::array(), residuals = nlohmann::json::array();
+                   layouts = nlohmann::json::array(), residuals = nlohmann::json::array(),
+                   matched_owned = nlohmann::json::array();
     for (const RealizationRecord& r : realizations) {
         // a realization's value, or null when it failed or (`known` false) has none
         const auto value = [&r](double v, bool known = true) {
@@ -259,6 +261,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
         };
         consensus.push_back(value(r.score.consensus, r.score.consensus >= 0));
         matched.push_back(value(r.score.matched_share, r.score.matched_share >= 0));
+        matched_owned.push_back(value(r.score.matched_owned_share, r.score.matched_owned_share >= 0));
         // the leaf cost of each realization's correspondence, as its own report has it (for
         // the record: a signal that might tell the realizations apart)
         const nlohmann::json* st = r.correspondence;
@@ -288,6 +291,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
             {"agreement", kept && k < static_cast<int>(pairwise.size()) ? nlohmann::json(pairwise[k])
                                                                         : nlohmann::json()},
             {"matched_share", matched},
+            {"matched_owned_share", matched_owned},
             {"consensus", consensus},
             {"log10_leaf_cost", leaf_costs},
             {"anchored_residual", residuals},

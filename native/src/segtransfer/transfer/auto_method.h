@@ -35,6 +35,7 @@ struct AutoOptions {
     bool fallback_needs_nearer_rigid = true;  //!< the per-part fallback is also refused when the rigid result as a whole measures farther from the source's parts (areas + thickness_weight x thicknesses) than the skeleton result: its labels are then no safer guess for the weak parts (Bird 248 with a hole: body 0.32 x the source's, the rigid result 0.56 from the source's against 0.47)
     bool matched_by_voters = true;     //!< with the skeleton chain's realizations voting (skeleton_transfer.vote_temperature), the matched share the rules read is the largest among the voters' (the vote's labels are theirs: the chain explained the target when one of them did; docs/stages/auto.md); false: the kept realization's
     bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (part areas as above; below the matched share see compare_below_matched) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
+    bool matched_by_ownership = true;  //!< a target node counts towards the matched share when its matched source node owns a labelled vertex (the skeleton's owned vertices, skeleton.spread_ownership), not only when labelled vertices collapsed into it (a limb's link nodes mostly have none); false: only the latter (before stop 39)
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
@@ -42,7 +43,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_
                                                 max_part_ratio, compare_below_matched,
                                                 min_thickness_gain, guide_needs_nearer_parts,
                                                 compare_when_tight, fallback_needs_nearer_parts,
-                                                fallback_needs_nearer_rigid, matched_by_voters)
+                                                fallback_needs_nearer_rigid, matched_by_voters,
+                                                matched_by_ownership)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -65,6 +67,7 @@ struct RealizationScore {
     double share_distance = 1.0;      //!< part areas against the source's
     double thickness_distance = 0.0;  //!< part thicknesses against the source's (thickness.h)
     double matched_share = -1.0;      //!< share of the target's skeleton nodes its correspondence labelled directly; -1: unknown
+    double matched_owned_share = -1.0;  //!< the same counted by ownership (AutoOptions::matched_by_ownership); -1: unknown
     double consensus = -1.0;          //!< mean label agreement (area share) with the other realizations that ran; -1: unknown (no other)
     double anchored_residual = -1.0;  //!< the anchored labels' residual (anchored.h); -1: unknown, adds nothing
     double layout_distance = -1.0;    //!< how differently from the source's its parts lie apart along the surface (layout.h; 0 = alike); -1: not measured (skeleton_transfer.layout_weight 0), adds nothing
@@ -124,7 +127,7 @@ std::vector<double> realization_consensus(const std::vector<std::vector<nlohmann
 
 //! Share of the target's skeleton nodes the correspondence labelled directly, from the
 //! skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.
-double matched_share_of(const nlohmann::json& skeleton_transfer);
+double matched_share_of(const nlohmann::json& skeleton_transfer, bool by_ownership = false);
 
 //! The anchored labels' residual from the same report data (`anchored_residual`); -1 when it
 //! has none or it is not a finite number (no vertex was carried).

@@ -441,6 +441,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
                           correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
         scores.back().layout_distance = r.run.layout_distance;
+        if (correspondences.back())
+            scores.back().matched_owned_share = matched_share_of(*correspondences.back(), true);
         if (const nlohmann::json* st = correspondences.back())
             scores.back().anchored_residual = anchored_residual_of(*st);
     }
@@ -487,7 +489,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             weights.push_back(v.weight);
             record_voters.push_back(
                 {{"realization", runs[v.realization].pairing.name}, {"weight", v.weight}});
-            voters_matched = std::max(voters_matched, scores[v.realization].matched_share);
+            voters_matched = std::max(voters_matched, options.auto_method.matched_by_ownership
+                                                          ? scores[v.realization].matched_owned_share
+                                                          : scores[v.realization].matched_share);
         }
         voted = vote_labels(labelings, weights);
         nlohmann::json& record = report.data()["skeleton_second_opinion"];
@@ -549,7 +553,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
             result.alternatives["skeleton realization: " + name] =
                 polygon_labels_from_triangles(target, labels);
         skel.matched_share = kept_matched =
-            std::max(0.0, matched_share_of(report.data()["skeleton_transfer"]));
+            std::max(0.0, matched_share_of(report.data()["skeleton_transfer"],
+                                           options.auto_method.matched_by_ownership));
         // the rules read the best-explained voter's share (auto.matched_by_voters)
         if (options.auto_method.matched_by_voters)
             skel.matched_share = std::max(skel.matched_share, run.voters_matched_share);

@@ -446,6 +446,32 @@ std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_an
     }
     if (matched == 0)
         throw InputError("the skeleton correspondence matched no labelled part of the source");
+    // The same count where a source node stands for labelled surface when it owns a labelled
+    // vertex (Skeleton's owned vertices): link nodes that nothing collapsed into count too.
+    int matched_owned = 0;
+    {
+        const Skeleton& ss = source_analysis.skeleton;
+        std::vector<char> labelled(source.vertex_count(), 0);
+        if (source_triangle_labels) {
+            for (int t = 0; t < source.triangle_count(); ++t)
+                if ((*source_triangle_labels)[t] >= 0)
+                    for (int v : source.triangles[t]) labelled[v] = 1;
+        } else {
+            for (int v = 0; v < source.vertex_count(); ++v) {
+                const int n = ss.collapsed_into(v);
+                labelled[v] = n >= 0 && n < static_cast<int>(source_node_labels.size()) &&
+                              source_node_labels[n] >= 0;
+            }
+        }
+        std::vector<char> stands(ss.node_count(), 0);
+        for (int s = 0; s < ss.node_count(); ++s)
+            for (int v : ss.vertices_of(s, NodeVertices::owned))
+                if (v >= 0 && v < source.vertex_count() && labelled[v]) stands[s] = 1;
+        for (int n = 0; n < ts.node_count(); ++n) {
+            const int s = c.target_node_match[n];
+            if (s >= 0 && s < ss.node_count() && stands[s]) ++matched_owned;
+        }
+    }
     // Source parts that no target node took: listed, not forced onto the target.
     std::set<int> source_parts(source_node_labels.begin(), source_node_labels.end());
     if (source_triangle_labels)
@@ -495,6 +521,7 @@ std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_an
     report.data()["skeleton_transfer"] = {
         {"target_nodes", ts.node_count()},
         {"target_nodes_matched", matched},
+        {"target_nodes_matched_owned", matched_owned},
         {"target_nodes_propagated", propagated},
         {"tree_nodes_explored", c.tree_nodes_explored},
         {"stopped_early", c.stopped_early},
