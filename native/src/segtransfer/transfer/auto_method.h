@@ -126,7 +126,8 @@ std::vector<int> vote_labels(const std::vector<const std::vector<int>*>& labelin
 std::vector<double> realization_consensus(const std::vector<std::vector<nlohmann::json>>& pairwise);
 
 //! Share of the target's skeleton nodes the correspondence labelled directly, from the
-//! skeleton method's report data (`skeleton_transfer`); -1 when it has no nodes.
+//! skeleton method's report data (`skeleton_transfer`; `by_ownership`: counted as
+//! AutoOptions::matched_by_ownership says); -1 when it has no nodes.
 double matched_share_of(const nlohmann::json& skeleton_transfer, bool by_ownership = false);
 
 //! The anchored labels' residual from the same report data (`anchored_residual`); -1 when it

@@ -441,10 +441,10 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
                           correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
         scores.back().layout_distance = r.run.layout_distance;
-        if (correspondences.back())
-            scores.back().matched_owned_share = matched_share_of(*correspondences.back(), true);
-        if (const nlohmann::json* st = correspondences.back())
+        if (const nlohmann::json* st = correspondences.back()) {
+            scores.back().matched_owned_share = matched_share_of(*st, true);
             scores.back().anchored_residual = anchored_residual_of(*st);
+        }
     }
     // Agreement of every two realizations (null for a failed one; the kept one's row is
     // `agreement`) and each one's mean agreement with the others (skeleton_transfer.

@@ -415,6 +415,37 @@ std::vector<int> refine_labels(const RefineInput& in, const std::vector<int>& ow
     return label_pieces(in.target, ttopo, cut, owner, o.home_share);
 }
 
+// The target nodes whose matched source node owns a labelled vertex (Skeleton's owned vertices,
+// not only those that collapsed into it: a limb's link nodes mostly have none). Labelled: on a
+// labelled source triangle, or, without triangle labels, collapsed into a labelled node.
+int matched_by_ownership(const Mesh& source, const Skeleton& ss,
+                         const std::vector<int>* source_triangle_labels,
+                         const std::vector<int>& source_node_labels, const Skeleton& ts,
+                         const Correspondence& c) {
+    std::vector<char> labelled(source.vertex_count(), 0);
+    if (source_triangle_labels) {
+        for (int t = 0; t < source.triangle_count(); ++t)
+            if ((*source_triangle_labels)[t] >= 0)
+                for (int v : source.triangles[t]) labelled[v] = 1;
+    } else {
+        for (int v = 0; v < source.vertex_count(); ++v) {
+            const int n = ss.collapsed_into(v);
+            labelled[v] = n >= 0 && n < static_cast<int>(source_node_labels.size()) &&
+                          source_node_labels[n] >= 0;
+        }
+    }
+    std::vector<char> stands(ss.node_count(), 0);
+    for (int s = 0; s < ss.node_count(); ++s)
+        for (int v : ss.vertices_of(s, NodeVertices::owned))
+            if (v >= 0 && v < source.vertex_count() && labelled[v]) stands[s] = 1;
+    int matched = 0;
+    for (int n = 0; n < ts.node_count(); ++n) {
+        const int s = c.target_node_match[n];
+        if (s >= 0 && s < ss.node_count() && stands[s]) ++matched;
+    }
+    return matched;
+}
+
 std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_analysis,
                                const std::vector<int>* source_triangle_labels,
                                const std::vector<int>& source_node_labels, const Mesh& target,
@@ -446,32 +477,8 @@ std::vector<int> transfer_impl(const Mesh& source, const AnalysedMesh& source_an
     }
     if (matched == 0)
         throw InputError("the skeleton correspondence matched no labelled part of the source");
-    // The same count where a source node stands for labelled surface when it owns a labelled
-    // vertex (Skeleton's owned vertices): link nodes that nothing collapsed into count too.
-    int matched_owned = 0;
-    {
-        const Skeleton& ss = source_analysis.skeleton;
-        std::vector<char> labelled(source.vertex_count(), 0);
-        if (source_triangle_labels) {
-            for (int t = 0; t < source.triangle_count(); ++t)
-                if ((*source_triangle_labels)[t] >= 0)
-                    for (int v : source.triangles[t]) labelled[v] = 1;
-        } else {
-            for (int v = 0; v < source.vertex_count(); ++v) {
-                const int n = ss.collapsed_into(v);
-                labelled[v] = n >= 0 && n < static_cast<int>(source_node_labels.size()) &&
-                              source_node_labels[n] >= 0;
-            }
-        }
-        std::vector<char> stands(ss.node_count(), 0);
-        for (int s = 0; s < ss.node_count(); ++s)
-            for (int v : ss.vertices_of(s, NodeVertices::owned))
-                if (v >= 0 && v < source.vertex_count() && labelled[v]) stands[s] = 1;
-        for (int n = 0; n < ts.node_count(); ++n) {
-            const int s = c.target_node_match[n];
-            if (s >= 0 && s < ss.node_count() && stands[s]) ++matched_owned;
-        }
-    }
+    const int matched_owned = matched_by_ownership(source, source_analysis.skeleton,
+                                                   source_triangle_labels, source_node_labels, ts, c);
     // Source parts that no target node took: listed, not forced onto the target.
     std::set<int> source_parts(source_node_labels.begin(), source_node_labels.end());
     if (source_triangle_labels)
