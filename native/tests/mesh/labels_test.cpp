@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 using namespace segtransfer;
@@ -73,6 +74,22 @@ TEST(LabelMapping, WrongLengthsAreInputErrors) {
                          "2 entries but the mesh has 6 faces"));
     EXPECT_TRUE(contains(error_of([&] { polygon_labels_from_triangles(mesh, {1}); }),
                          "1 entries but the mesh has 12 triangles"));
+}
+
+TEST(LabelMapping, LabelledVerticesAreTheCornersOfLabelledTriangles) {
+    const Mesh mesh = intake(fx::cube_quads());
+    std::vector<int> labels(mesh.triangle_count(), kUnassigned);
+    labels[0] = 3;
+    const std::vector<char> v = labelled_vertices(mesh, labels);
+    ASSERT_EQ(static_cast<int>(v.size()), mesh.vertex_count());
+    for (int i = 0; i < mesh.vertex_count(); ++i) {
+        const auto& f = mesh.triangles[0];
+        const bool corner = i == f[0] || i == f[1] || i == f[2];
+        EXPECT_EQ(v[i] != 0, corner) << "vertex " << i;
+    }
+    EXPECT_EQ(std::count(v.begin(), v.end(), 1), 3);
+    const std::vector<char> none = labelled_vertices(mesh, std::vector<int>(mesh.triangle_count(), kUnassigned));
+    EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
 }
 
 TEST(LabelValidation, NamesTheFirstBadFace) {

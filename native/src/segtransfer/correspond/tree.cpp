@@ -283,11 +283,12 @@ void Search::next_pair(State& st, const HalfLink& hs, const HalfLink& ht, int fr
         st.stack.push_back(std::move(p));
 }
 
+// The free links of `cluster` (`all`: its external_links) with their sizes, vectors, descriptors
+// and clusters.
 LinkSide link_side(const SkeletonGraph& g, const std::vector<int>& cluster,
-                   const std::vector<char>& used, const Pending& p, bool source,
-                   const CorrespondOptions& o) {
+                   const std::vector<HalfLink>& all, const std::vector<char>& used,
+                   const Pending& p, bool source, const CorrespondOptions& o) {
     LinkSide side;
-    const std::vector<HalfLink> all = external_links(g, cluster);
     const std::vector<double> sizes = subskeleton_sizes(g, cluster, all);
     for (size_t i = 0; i < all.size(); ++i) {
         if (used[all[i].link]) continue;
@@ -313,12 +314,13 @@ LinkSide link_side(const SkeletonGraph& g, const std::vector<int>& cluster,
 }
 
 const Expanded& Search::link_options(const State& st, const Pending& p) {
+    const std::vector<HalfLink> s_all = external_links(gs_, p.s), t_all = external_links(gt_, p.t);
     ExpandKey key;
     key.s = p.s;
     key.t = p.t;
-    for (const HalfLink& h : external_links(gs_, p.s))
+    for (const HalfLink& h : s_all)
         if (!st.s_link_used[h.link]) key.s_free.push_back(h.link);
-    for (const HalfLink& h : external_links(gt_, p.t))
+    for (const HalfLink& h : t_all)
         if (!st.t_link_used[h.link]) key.t_free.push_back(h.link);
     if (p.has_in) key.in = {p.s_in.link, p.s_in.forward, p.t_in.link, p.t_in.forward};
     else key.in = {-1, 0, -1, 0};
@@ -327,8 +329,8 @@ const Expanded& Search::link_options(const State& st, const Pending& p) {
     auto it = expanded_.find(key);
     if (it != expanded_.end()) return it->second;
     Expanded e;
-    e.s = link_side(gs_, p.s, st.s_link_used, p, true, o_);
-    e.t = link_side(gt_, p.t, st.t_link_used, p, false, o_);
+    e.s = link_side(gs_, p.s, s_all, st.s_link_used, p, true, o_);
+    e.t = link_side(gt_, p.t, t_all, st.t_link_used, p, false, o_);
     if (!e.s.links.empty() && !e.t.links.empty())
         e.options = match_links(e.s, e.t, o_, p.has_rotation ? &p.rotation : nullptr, e.fallback,
                                 e.truncated);

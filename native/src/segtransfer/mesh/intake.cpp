@@ -541,4 +541,13 @@ std::vector<int> polygon_labels_from_triangles(const Mesh& mesh,
     return out;
 }
 
+std::vector<char> labelled_vertices(const Mesh& mesh, const std::vector<int>& triangle_labels) {
+    std::vector<char> out(mesh.vertex_count(), 0);
+    const int n = std::min<int>(mesh.triangle_count(), static_cast<int>(triangle_labels.size()));
+    for (int t = 0; t < n; ++t)
+        if (triangle_labels[t] >= 0)
+            for (int v : mesh.triangles[t]) out[v] = 1;
+    return out;
+}
+
 }  // namespace segtransfer

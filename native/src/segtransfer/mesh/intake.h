@@ -44,4 +44,8 @@ std::vector<int> triangle_labels_from_polygons(const Mesh& mesh, const std::vect
 //! covering the largest area wins (ties: the smaller label value).
 std::vector<int> polygon_labels_from_triangles(const Mesh& mesh, const std::vector<int>& triangle_labels);
 
+//! Per vertex: 1 where at least one of its triangles has a label (>= 0). Labels beyond the
+//! triangle count are ignored.
+std::vector<char> labelled_vertices(const Mesh& mesh, const std::vector<int>& triangle_labels);
+
 }  // namespace segtransfer

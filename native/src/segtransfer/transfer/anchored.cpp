@@ -3,6 +3,7 @@
 #include "segtransfer/align/nearest.h"
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/rotation.h"
+#include "segtransfer/mesh/intake.h"
 
 #include <nanoflann.hpp>
 
@@ -172,10 +173,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
     // Source vertices with a labelled triangle near each source node, built when first needed.
     // Only nodes with a counterpart count: a source part the target lacks (a tail) has none,
     // and the target must not get it.
-    std::vector<char> labelled_vertex(source.vertex_count(), 0);
-    for (int t = 0; t < source.triangle_count(); ++t)
-        if (source_triangle_labels[t] >= 0)
-            for (int v : source.triangles[t]) labelled_vertex[v] = 1;
+    const std::vector<char> labelled_vertex = labelled_vertices(source, source_triangle_labels);
     // Allowed source nodes per anchor source node (matched, within search_hops), sorted; and a
     // kd-tree over the eligible vertices (labelled, owned by a matched node). The nearest
     // allowed vertex is the first allowed one among the tree's k nearest; only when none of

@@ -2,6 +2,7 @@
 
 #include "segtransfer/core/errors.h"
 #include "segtransfer/core/labels.h"
+#include "segtransfer/mesh/intake.h"
 
 #include <algorithm>
 #include <cmath>
@@ -422,12 +423,11 @@ int matched_by_ownership(const Mesh& source, const Skeleton& ss,
                          const std::vector<int>* source_triangle_labels,
                          const std::vector<int>& source_node_labels, const Skeleton& ts,
                          const Correspondence& c) {
-    std::vector<char> labelled(source.vertex_count(), 0);
+    std::vector<char> labelled;
     if (source_triangle_labels) {
-        for (int t = 0; t < source.triangle_count(); ++t)
-            if ((*source_triangle_labels)[t] >= 0)
-                for (int v : source.triangles[t]) labelled[v] = 1;
+        labelled = labelled_vertices(source, *source_triangle_labels);
     } else {
+        labelled.assign(source.vertex_count(), 0);
         for (int v = 0; v < source.vertex_count(); ++v) {
             const int n = ss.collapsed_into(v);
             labelled[v] = n >= 0 && n < static_cast<int>(source_node_labels.size()) &&
