@@ -51,6 +51,23 @@ struct VertexCloud {
 using VertexTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, VertexCloud>,
                                                        VertexCloud, 3, std::uint32_t>;
 
+// A nanoflann result set keeping the nearest point whose node is allowed (the first found of
+// equally near ones); its shrinking radius prunes the search like a 1-nearest search.
+struct NearestAllowed {
+    NearestAllowed(const std::vector<char>& allowed_nodes, const std::vector<int>& point_nodes)
+        : allowed(allowed_nodes), node(point_nodes) {}
+    const std::vector<char>& allowed;
+    const std::vector<int>& node;
+    double best = std::numeric_limits<double>::max();
+    long index = -1;
+    bool addPoint(double d2, std::uint32_t i) {
+        if (d2 < best && allowed[node[i]]) best = d2, index = i;
+        return true;
+    }
+    double worstDist() const { return best; }
+    bool full() const { return index >= 0; }
+};
+
 // x_source = anchor + scale * rotation * (x_target - origin).
 struct LocalMotion {
     Vec3 origin = Vec3::Zero();
@@ -174,19 +191,16 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
     // Only nodes with a counterpart count: a source part the target lacks (a tail) has none,
     // and the target must not get it.
     const std::vector<char> labelled_vertex = labelled_vertices(source, source_triangle_labels);
-    // Allowed source nodes per anchor source node (matched, within search_hops), sorted; and a
-    // kd-tree over the eligible vertices (labelled, owned by a matched node). The nearest
-    // allowed vertex is the first allowed one among the tree's k nearest; only when none of
-    // them is allowed are the allowed nodes' vertices searched one by one (same answer).
-    std::vector<std::vector<int>> allowed(ns);
-    std::vector<char> built(ns, 0);
-    auto allowed_of = [&](int s) -> const std::vector<int>& {
-        if (!built[s]) {
+    // Allowed source nodes per anchor source node (matched, within search_hops), as a mask over
+    // the source nodes; and a kd-tree over the eligible vertices (labelled, owned by a matched
+    // node), searched for the nearest vertex of an allowed node (NearestAllowed).
+    std::vector<std::vector<char>> allowed(ns);
+    auto allowed_of = [&](int s) -> const std::vector<char>& {
+        if (allowed[s].empty()) {
+            allowed[s].assign(ns, 0);
             for (int k : nodes_within(ss, s, o.search_hops, mark, stamp++))
                 if (k < static_cast<int>(c.source_node_match.size()) && c.source_node_match[k] >= 0)
-                    allowed[s].push_back(k);
-            std::sort(allowed[s].begin(), allowed[s].end());
-            built[s] = 1;
+                    allowed[s][k] = 1;
         }
         return allowed[s];
     };
@@ -201,29 +215,29 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
                 }
     if (cloud.points.empty()) return result;
     const VertexTree tree(3, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-    constexpr int kNearest = 8;
-    auto nearest_allowed = [&](int s, const Vec3& q) {
-        const auto& nodes = allowed_of(s);
-        std::array<std::uint32_t, kNearest> index{};
-        std::array<double, kNearest> d2{};
-        const size_t found = tree.knnSearch(q.data(), kNearest, index.data(), d2.data());
-        for (size_t i = 0; i < found; ++i)
-            if (std::binary_search(nodes.begin(), nodes.end(), cloud.node[index[i]]))
-                return cloud.vertex[index[i]];
-        double best = std::numeric_limits<double>::infinity();
-        int nearest = -1;
-        for (int k : nodes)
-            for (int w : ss.collapsed_of(k)) {
-                if (w < 0 || w >= source.vertex_count() || !labelled_vertex[w]) continue;
-                const double d = (source.positions[w] - q).squaredNorm();
-                if (d < best) best = d, nearest = w;
+    // The answer at each target vertex's last triangle: an allowed point near the next one's
+    // query, whose distance bounds the search from the start (the nearest is found all the same).
+    std::vector<long> seed(target.vertex_count(), -1);
+    auto nearest_allowed = [&](int s, const Vec3& q, const std::array<int, 3>& corners) {
+        NearestAllowed found(allowed_of(s), cloud.node);
+        for (int v : corners)
+            if (const long i = seed[v]; i >= 0 && found.allowed[cloud.node[i]]) {
+                const double d2 = (cloud.points[i] - q).squaredNorm();
+                if (d2 < found.best) found.best = d2, found.index = i;
             }
-        return nearest;
+        tree.findNeighbors(found, q.data(), nanoflann::SearchParams());
+        if (found.index < 0) return -1;
+        for (int v : corners) seed[v] = found.index;
+        return cloud.vertex[found.index];
     };
-    auto node_of = [&](int v) {
+    // Each target vertex carried by the motion of its node's anchor (-1: a node with none).
+    std::vector<int> anchor_of(target.vertex_count(), -1);
+    std::vector<Vec3> carried_at(target.vertex_count());
+    for (int v = 0; v < target.vertex_count(); ++v) {
         const int n = ts.collapsed_into(v);
-        return n >= 0 && n < nt ? anchor[n] : -1;
-    };
+        anchor_of[v] = n >= 0 && n < nt ? anchor[n] : -1;
+        if (anchor_of[v] >= 0) carried_at[v] = motion[anchor_of[v]].apply(target.positions[v]);
+    }
     const auto areas = triangle_areas(target);
     int carried = 0, extrapolated = 0;
     double distance_sum = 0.0, area_sum = 0.0;
@@ -234,9 +248,9 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
         int first = -1, count = 0;
         bool own_motion = false;  // the first carried corner's node matched itself
         for (int v : f) {
-            const int a = node_of(v);
+            const int a = anchor_of[v];
             if (a < 0) continue;
-            q += motion[a].apply(target.positions[v]);
+            q += carried_at[v];
             if (first < 0) {
                 first = a;
                 own_motion = a == ts.collapsed_into(v);
@@ -246,7 +260,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
         if (count == 0) continue;
         q /= count;
         // The nearest candidate vertex, then the closest of its labelled triangles.
-        const int nearest = nearest_allowed(motion[first].source_node, q);
+        const int nearest = nearest_allowed(motion[first].source_node, q, f);
         if (nearest < 0) continue;
         double best = std::numeric_limits<double>::infinity();
         for (int k = stopo.vertex_triangle_start[nearest]; k < stopo.vertex_triangle_start[nearest + 1]; ++k) {
