@@ -222,6 +222,46 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     EXPECT_NE(c.reason.find("nearest realization"), std::string::npos) << c.reason;
 }
 
+TEST(AutoMethod, OnACloseFitARigidResultWithPartsSideBySideThatDoNotTouchOnTheSourceLoses) {
+    // Human 7 (chamfer 0.079): the rigid result puts a hand on a thigh, 22% of its part borders
+    // between parts that do not touch on the source, against none in the skeleton result, whose
+    // thicknesses are nearer the source's by less than min_thickness_gain.
+    const AutoOptions o;
+    AutoCandidate rigid = candidate(0.12, o.trust_chamfer * 0.99);
+    rigid.thickness_distance = 0.20;
+    AutoCandidate skel = candidate(o.max_share_distance * 0.7, -1, 0.93);
+    skel.thickness_distance = 0.19;
+    rigid.foreign_border = 0.22;
+    skel.foreign_border = 0.0;
+    AutoChoice c = choose_auto(rigid, skel, o, 1.0);
+    EXPECT_EQ(c.method, "skeleton");
+    EXPECT_NE(c.reason.find("do not touch on the source"), std::string::npos) << c.reason;
+    EXPECT_NE(c.reason.find("fits closely"), std::string::npos) << c.reason;
+    // by less than the gain, unknown, or with the rule off: the close fit decides
+    skel.foreign_border = rigid.foreign_border - o.foreign_border_gain / 2;
+    EXPECT_EQ(choose_auto(rigid, skel, o, 1.0).method, "nearest");
+    skel.foreign_border = -1.0;
+    EXPECT_EQ(choose_auto(rigid, skel, o, 1.0).method, "nearest");
+    skel.foreign_border = 0.0;
+    AutoOptions off = o;
+    off.foreign_border_gain = 0.0;
+    EXPECT_EQ(choose_auto(rigid, skel, off, 1.0).method, "nearest");
+    // an implausible skeleton result (part areas, matched share) is not rescued by it
+    AutoCandidate implausible = skel;
+    implausible.share_distance = o.max_share_distance + 0.01;
+    EXPECT_EQ(choose_auto(rigid, implausible, o, 1.0).method, "nearest");
+    implausible = skel;
+    implausible.matched_share = o.min_matched_share / 2;
+    EXPECT_EQ(choose_auto(rigid, implausible, o, 1.0).method, "nearest");
+    // bad values are refused, naming the option
+    const PosedPair pair = posed_pair();
+    expect_refused(pair, {-0.1, std::numeric_limits<double>::infinity()}, "foreign_border_gain",
+                   [](TransferOptions& t, double v) { t.auto_method.foreign_border_gain = v; });
+    expect_refused(pair, {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN()},
+                   "foreign_border_min_share",
+                   [](TransferOptions& t, double v) { t.auto_method.foreign_border_min_share = v; });
+}
+
 TEST(AutoMethod, AGuidedRigidCandidateMustAgreeMoreAndMeasureNoFarther) {
     AutoOptions o;
     const RealizationScore best_fit{true, 0.10, 0.20};  // judged 0.3 with weight 1
@@ -311,6 +351,14 @@ TEST(AutoMethod, RunsBothMethodsAndReturnsTheChosenOne) {
                             second.at("vote_agreement_with_chosen").get<double>(), 1e-9);
         }
     }
+    // Both results' foreign borders are recorded; onto itself the rigid result has none.
+    for (const auto& r : results) {
+        const auto& d = r.report.data().at("auto");
+        for (const double f : {d.at("nearest").at("foreign_border").get<double>(),
+                               d.at("skeleton").at("foreign_border").get<double>()})
+            EXPECT_TRUE(f >= 0.0 && f <= 1.0) << f;
+    }
+    EXPECT_EQ(results[0].report.data().at("auto").at("nearest").at("foreign_border"), 0.0);
     // Onto itself the alignment is exact: nearest decides and returns the source's labels.
     EXPECT_EQ(results[0].report.data().at("auto").at("method"), "nearest");
     EXPECT_GE(label_accuracy(source, Labels{results[0].labels, source_shape.labels.names},

@@ -91,3 +91,33 @@ TEST(Layout, TooFewPairsOrUnreachablePartsAreLeftOut) {
     EXPECT_TRUE(part_layout(rod, edges, std::vector<int>(rod.triangle_count(), -1)).empty());
     EXPECT_TRUE(part_layout(rod, edges, std::vector<int>(rod.triangle_count(), 0)).empty());
 }
+
+TEST(Borders, EachPairsShareOfTheBorderLengthAndTheForeignShare) {
+    const Mesh rod = test::capsule(0.3, 2.0, 24);
+    const MeshEdges edges = build_mesh_edges(rod);
+    // four bands: three borders, zigzag rings around the rod
+    const BorderProfile source = part_borders(rod, edges, bands(rod, 4));
+    ASSERT_EQ(source.size(), 3u);
+    EXPECT_FALSE(source.count({0, 2}));
+    double total = 0.0;
+    for (const auto& [pair, share] : source) total += share;
+    EXPECT_NEAR(total, 1.0, 1e-12);
+    for (const auto& [pair, share] : source) EXPECT_GT(share, 0.15);
+    EXPECT_NEAR(foreign_border_share(source, source, 0.01), 0.0, 1e-12);
+    // bands 1 and 2 swapped: 0 touches 2 and 1 touches 3, which they do not on the source;
+    // only the 1-2 border is one the source has
+    const BorderProfile swapped = part_borders(rod, edges, bands(rod, 4, {0, 2, 1, 3}));
+    EXPECT_NEAR(foreign_border_share(source, swapped, 0.01), 1.0 - swapped.at({1, 2}), 1e-12);
+    EXPECT_GT(foreign_border_share(source, swapped, 0.01), 0.3);
+    // a pair whose share of the source's border is below min_share counts as not touching
+    EXPECT_NEAR(foreign_border_share(source, source, 0.99), 1.0, 1e-12);
+    // unlabelled triangles border nothing; one part has no border
+    std::vector<int> some = bands(rod, 4);
+    for (int& l : some)
+        if (l == 1) l = -1;
+    const BorderProfile holed = part_borders(rod, edges, some);
+    ASSERT_EQ(holed.size(), 1u);
+    EXPECT_NEAR(holed.at({2, 3}), 1.0, 1e-12);
+    EXPECT_TRUE(part_borders(rod, edges, std::vector<int>(rod.triangle_count(), 0)).empty());
+    EXPECT_EQ(foreign_border_share(source, {}, 0.01), 0.0);
+}

@@ -224,6 +224,16 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                                     number(100 * skeleton.matched_share) +
                                     "% of nodes matched, part areas " + areas_text +
                                     ") and measures clearly nearer the source (" + parts.why + ")"};
+        // Parts side by side that do not touch on the source (a hand on a thigh): the close fit
+        // put a part in the wrong place, which areas and thicknesses need not show.
+        if (options.foreign_border_gain > 0 && nearest.foreign_border >= 0 &&
+            skeleton.foreign_border >= 0 &&
+            nearest.foreign_border - skeleton.foreign_border >= options.foreign_border_gain)
+            return {"skeleton", close + ", but " + number(100 * nearest.foreign_border) +
+                                    "% of the rigid result's part borders lie between parts that "
+                                    "do not touch on the source, against the skeleton result's " +
+                                    number(100 * skeleton.foreign_border) + "% (part areas " +
+                                    areas_text + ")"};
         return {"nearest", close + " and the skeleton result is not clearly better (" + parts.why + ")"};
     }
     return {"skeleton", "the rigid alignment is loose (chamfer " + number(nearest.chamfer) + " > " +

@@ -36,6 +36,8 @@ struct AutoOptions {
     bool matched_by_voters = true;     //!< with the skeleton chain's realizations voting (skeleton_transfer.vote_temperature), the matched share the rules read is the largest among the voters' (the vote's labels are theirs: the chain explained the target when one of them did; docs/stages/auto.md); false: the kept realization's
     bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (part areas as above; below the matched share see compare_below_matched) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
     bool matched_by_ownership = true;  //!< a target node counts towards the matched share when its matched source node owns a labelled vertex (the skeleton's owned vertices, skeleton.spread_ownership), not only when labelled vertices collapsed into it (a limb's link nodes mostly have none); false: only the latter (before stop 39)
+    double foreign_border_gain = 0.05;  //!< on a close rigid fit, a plausible skeleton result is also kept when the rigid result's share of border length between parts that do not touch on the source (foreign_border_share, layout.h: a hand beside a thigh) exceeds the skeleton result's by at least this (0 = off)
+    double foreign_border_min_share = 0.01;  //!< a pair of parts touches on the source when at least this share of the source's border length lies between them
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
                                                 max_share_distance, guide_rigid, chamfer_slack,
@@ -44,7 +46,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_
                                                 min_thickness_gain, guide_needs_nearer_parts,
                                                 compare_when_tight, fallback_needs_nearer_parts,
                                                 fallback_needs_nearer_rigid, matched_by_voters,
-                                                matched_by_ownership)
+                                                matched_by_ownership, foreign_border_gain,
+                                                foreign_border_min_share)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -180,6 +183,7 @@ struct AutoCandidate {
     double chamfer = -1.0;             //!< nearest only: alignment chamfer
     double matched_share = -1.0;       //!< skeleton only: directly matched share of target nodes
     double agreement = -1.0;           //!< skeleton only: area share where it agrees with the rigid result (-1 = unknown)
+    double foreign_border = -1.0;      //!< share of its border length between parts that do not touch on the source (foreign_border_share, layout.h; -1 = unknown)
 };
 
 struct AutoChoice {

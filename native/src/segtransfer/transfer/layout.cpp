@@ -85,4 +85,36 @@ double layout_distance(const LayoutProfile& source, const AreaShares& source_sha
     return 1.0 - cov / std::sqrt(vs * vt);
 }
 
+BorderProfile part_borders(const Mesh& mesh, const MeshEdges& edges,
+                           const std::vector<int>& triangle_labels) {
+    BorderProfile profile;
+    const int nt = static_cast<int>(std::min(mesh.triangles.size(), triangle_labels.size()));
+    double total = 0.0;
+    for (int e = 0; e < edges.edge_count(); ++e) {
+        const int b = edges.face_offsets[e], end = edges.face_offsets[e + 1];
+        for (int i = b; i < end; ++i)
+            for (int j = i + 1; j < end; ++j) {
+                const int fi = edges.faces[i], fj = edges.faces[j];
+                if (fi >= nt || fj >= nt) continue;
+                const int a = triangle_labels[fi], c = triangle_labels[fj];
+                if (a < 0 || c < 0 || a == c) continue;
+                profile[{std::min(a, c), std::max(a, c)}] += edges.lengths[e];
+                total += edges.lengths[e];
+            }
+    }
+    if (total > 0.0)
+        for (auto& [pair, length] : profile) length /= total;
+    return profile;
+}
+
+double foreign_border_share(const BorderProfile& source, const BorderProfile& target,
+                            double min_share) {
+    double foreign = 0.0;
+    for (const auto& [pair, share] : target) {
+        const auto it = source.find(pair);
+        if (it == source.end() || it->second < min_share) foreign += share;
+    }
+    return foreign;
+}
+
 }  // namespace segtransfer

@@ -34,4 +34,17 @@ LayoutProfile part_layout(const Mesh& mesh, const MeshEdges& edges,
 double layout_distance(const LayoutProfile& source, const AreaShares& source_shares,
                        const LayoutProfile& target);
 
+//! (part a, part b), a < b -> the length of the border between them (mesh edges with a
+//! triangle of each) over the whole border length between labelled parts. Unlabelled (-1)
+//! triangles border nothing; edges of more than two triangles count each pair once.
+using BorderProfile = std::map<std::pair<int, int>, double>;
+BorderProfile part_borders(const Mesh& mesh, const MeshEdges& edges,
+                           const std::vector<int>& triangle_labels);
+
+//! The share of the target's border length between pairs of parts that do not touch on the
+//! source: pairs whose share of the source's border is below `min_share` (a hand beside a thigh
+//! when the source's hand touches only its forearm). 0 when the target has no borders.
+double foreign_border_share(const BorderProfile& source, const BorderProfile& target,
+                            double min_share);
+
 }  // namespace segtransfer

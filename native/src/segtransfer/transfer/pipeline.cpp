@@ -161,11 +161,11 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
 // of the body around them. `with_layout`: also the edges the part layout is measured along.
 class TargetBody {
 public:
-    TargetBody(const Mesh& mesh, const ProxyOptions& options, bool with_layout, Report& report)
+    TargetBody(const Mesh& mesh, const ProxyOptions& options, Report& report)
         : body_(&alignment_body(mesh, options, storage_, kept_)) {
         StageTimer timer(report, "thickness");
         thickness_ = triangle_thickness(*body_);
-        if (with_layout) edges_ = build_mesh_edges(*body_);
+        edges_ = build_mesh_edges(*body_);
     }
     TargetBody(const TargetBody&) = delete;
     TargetBody& operator=(const TargetBody&) = delete;
@@ -183,6 +183,10 @@ public:
         std::vector<int> storage;
         return part_layout(*body_, edges_, on_body(triangle_labels, storage));
     }
+    BorderProfile borders(const std::vector<int>& triangle_labels) const {
+        std::vector<int> storage;
+        return part_borders(*body_, edges_, on_body(triangle_labels, storage));
+    }
 
 private:
     // The labels of the body's triangles: `triangle_labels` itself when the body is the mesh,
@@ -199,7 +203,7 @@ private:
     std::vector<int> kept_;
     const Mesh* body_;
     std::vector<double> thickness_;  // per triangle of *body_
-    MeshEdges edges_;                // of *body_, with_layout only
+    MeshEdges edges_;                // of *body_
 };
 
 // An option that must be a finite number >= 0: InputError naming it otherwise.
@@ -248,6 +252,7 @@ struct PreparedSource::Impl {
     std::map<int, int> piece_counts;      // part -> counted pieces (piece_counts.h), on the source
     ThicknessProfile thickness;           // part -> relative thickness (on the same body)
     LayoutProfile layout;                 // pair of parts -> distance apart (on the same body)
+    BorderProfile borders;                // pair of parts -> share of the border length (same body)
     std::set<LabelPair> snap_pairs;       // with border_snap: the pairs of parts it may move
     // The skeleton chain's result and its part areas' and thicknesses' distances from the
     // source's (on the target's body; measured when a body is given or the second opinion needs
@@ -318,7 +323,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const bool two = so.second_opinion;
     std::optional<TargetBody> own;
     if (!body && two)
-        body = &own.emplace(target, options.proxy, so.layout_weight > 0, report);
+        body = &own.emplace(target, options.proxy, report);
     // The target welded (split seams would cut its pieces and its surface apart), for the piece
     // counts (with its edges) and the border snapping.
     const bool repair = body && two && so.repair_pieces;
@@ -529,8 +534,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     Report& report = result.report;
     const AutoOptions& ao = options.auto_method;
     const Progress align_progress = sub_progress(progress, 0.0, 0.15);
-    const TargetBody body(target, options.proxy, options.skeleton_transfer.layout_weight > 0,
-                          report);
+    const TargetBody body(target, options.proxy, report);
     const std::vector<RigidAlignment> alignments =
         nearest_source->align_candidates(body.mesh(), align_progress, report);
     AutoCandidate rigid;
@@ -601,8 +605,12 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     }
     rigid.share_distance = rigid_score.share_distance;
     rigid.thickness_distance = rigid_score.thickness_distance;
-    if (skel.ok)
+    const double touching = ao.foreign_border_min_share;
+    rigid.foreign_border = foreign_border_share(borders, body.borders(rigid.triangle_labels), touching);
+    if (skel.ok) {
         skel.agreement = label_agreement(areas, rigid.triangle_labels, skel.triangle_labels);
+        skel.foreign_border = foreign_border_share(borders, body.borders(skel.triangle_labels), touching);
+    }
     nlohmann::json rigid_agreements = nlohmann::json::object();  // for the record
     for (const auto& [name, labels] : realizations)
         rigid_agreements[name] = label_agreement(areas, rigid.triangle_labels, labels);
@@ -624,6 +632,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         if (skel.least_share_distance >= 0)
             skeleton_json["least_share_distance"] = skel.least_share_distance;
         skeleton_json["agreement"] = skel.agreement;
+        skeleton_json["foreign_border"] = skel.foreign_border;
         if (!realizations.empty()) skeleton_json["realization_agreement"] = rigid_agreements;
     } else {
         skeleton_json["error"] = skel.error;
@@ -634,7 +643,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
         {"nearest",
          {{"chamfer", rigid.chamfer},
           {"share_distance", rigid.share_distance},
-          {"thickness_distance", rigid.thickness_distance}}},
+          {"thickness_distance", rigid.thickness_distance},
+          {"foreign_border", rigid.foreign_border}}},
         {"skeleton", skeleton_json}};
     if (skel.ok)
         result.alternatives["skeleton"] = polygon_labels_from_triangles(target, skel.triangle_labels);
@@ -660,7 +670,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
 
 PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                const TransferOptions& options, Report& report)
-    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}, {}, {}, {}}) {
+    : impl_(new Impl{source, labels, options, nullptr, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}}) {
     StageTimer timer(report, "prepare_source");
     if (const int draws = options.skeleton_transfer.draws;
         options.skeleton_transfer.second_opinion && (draws < 2 || draws > 6))
@@ -673,6 +683,10 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                 "skeleton_transfer.residual_weight");
     require_finite_non_negative(options.skeleton_transfer.vote_temperature,
                                 "skeleton_transfer.vote_temperature");
+    require_finite_non_negative(options.auto_method.foreign_border_gain, "auto.foreign_border_gain");
+    if (!(options.auto_method.foreign_border_min_share >= 0.0 &&
+          options.auto_method.foreign_border_min_share <= 1.0))
+        throw InputError("option 'auto.foreign_border_min_share' must be in 0..1");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
@@ -708,9 +722,11 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
             StageTimer thickness_timer(report, "thickness");
             impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
                                                       body_labelled ? body_labels : tri_labels);
+            const MeshEdges edges = build_mesh_edges(measured);
+            const std::vector<int>& measured_labels = body_labelled ? body_labels : tri_labels;
             if (options.skeleton_transfer.layout_weight > 0)
-                impl_->layout = part_layout(measured, build_mesh_edges(measured),
-                                            body_labelled ? body_labels : tri_labels);
+                impl_->layout = part_layout(measured, edges, measured_labels);
+            impl_->borders = part_borders(measured, edges, measured_labels);
         }
     }
     impl_->triangle_labels = tri_labels;
