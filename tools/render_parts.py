@@ -34,6 +34,7 @@ def part_colour(name: str) -> tuple[float, float, float]:
         "hand": 0.3, "upperleg": 0.75, "lowerleg": 0.83, "foot": 0.45, "tail": 0.9,
         "neck": 0.52, "ear": 0.66, "leg": 0.75, "arm": 0.1,
         "wing": 0.2, "stabilizer": 0.05, "rudder": 0.88, "engine": 0.0,
+        "face": 0.07, "background": 0.58,
     }
     base = name.split("_")[0] if name not in fixed else name
     if base in fixed:

@@ -222,7 +222,17 @@ TEST(AutoMethod, EveryRuleDecidesAndSaysWhy) {
     EXPECT_NE(c.reason.find("nearest realization"), std::string::npos) << c.reason;
 }
 
-TEST(AutoMethod, OnACloseFitARigidResultWithPartsSideBySideThatDoNotTouchOnTheSourceLoses) {
+namespace {
+
+// `o` with the refusal of scrambled skeleton results (max_foreign_border) off.
+AutoOptions off_too(AutoOptions o) {
+    o.max_foreign_border = 0.0;
+    return o;
+}
+
+}  // namespace
+
+TEST(AutoMethod, ResultsWithPartsSideBySideThatDoNotTouchOnTheSourceLose) {
     // Human 7 (chamfer 0.079): the rigid result puts a hand on a thigh, 22% of its part borders
     // between parts that do not touch on the source, against none in the skeleton result, whose
     // thicknesses are nearer the source's by less than min_thickness_gain.
@@ -253,10 +263,28 @@ TEST(AutoMethod, OnACloseFitARigidResultWithPartsSideBySideThatDoNotTouchOnTheSo
     implausible = skel;
     implausible.matched_share = o.min_matched_share / 2;
     EXPECT_EQ(choose_auto(rigid, implausible, o, 1.0).method, "nearest");
+    // Whatever the fit, a skeleton result most of whose borders lie between parts that do not
+    // touch on the source is refused when the rigid result's share is smaller (Bust 310: 84%
+    // against 35%).
+    AutoCandidate loose_rigid = candidate(0.3, 2 * o.trust_chamfer);
+    loose_rigid.foreign_border = 0.35;
+    AutoCandidate scrambled = candidate(o.max_share_distance / 2, -1, 1.0);
+    scrambled.foreign_border = 0.84;
+    c = choose_auto(loose_rigid, scrambled, o, 1.0);
+    EXPECT_EQ(c.method, "nearest");
+    EXPECT_NE(c.reason.find("of the skeleton result's part borders"), std::string::npos) << c.reason;
+    EXPECT_EQ(choose_auto(loose_rigid, scrambled, off_too(o), 1.0).method, "skeleton");
+    loose_rigid.foreign_border = 0.9;  // the rigid result is no better
+    EXPECT_EQ(choose_auto(loose_rigid, scrambled, o, 1.0).method, "skeleton");
+    loose_rigid.foreign_border = 0.35;
+    scrambled.foreign_border = o.max_foreign_border;  // at most the limit
+    EXPECT_EQ(choose_auto(loose_rigid, scrambled, o, 1.0).method, "skeleton");
     // bad values are refused, naming the option
     const PosedPair pair = posed_pair();
     expect_refused(pair, {-0.1, std::numeric_limits<double>::infinity()}, "foreign_border_gain",
                    [](TransferOptions& t, double v) { t.auto_method.foreign_border_gain = v; });
+    expect_refused(pair, {-0.1, std::numeric_limits<double>::quiet_NaN()}, "max_foreign_border",
+                   [](TransferOptions& t, double v) { t.auto_method.max_foreign_border = v; });
     expect_refused(pair, {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN()},
                    "foreign_border_min_share",
                    [](TransferOptions& t, double v) { t.auto_method.foreign_border_min_share = v; });

@@ -42,7 +42,8 @@ double realization_objective(const RealizationScore& score, const RealizationWei
            weights.matched * std::max(0.0, score.matched_share) +
            (score.consensus >= 0.0 ? weights.consensus * (1.0 - score.consensus) : 0.0) +
            weights.layout * std::max(0.0, score.layout_distance) +
-           weights.residual * std::max(0.0, score.anchored_residual);
+           weights.residual * std::max(0.0, score.anchored_residual) +
+           weights.foreign * std::max(0.0, score.foreign_border);
 }
 
 int choose_realization(const std::vector<RealizationScore>& scores,
@@ -176,6 +177,15 @@ AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skelet
                        const AutoOptions& options, double thickness_weight) {
     if (!skeleton.ok)
         return {"nearest", "the skeleton method failed on this target (" + skeleton.error + ")"};
+    // Most borders between parts that do not touch on the source: the parts are scrambled (a
+    // bust's skeleton carries no part structure), whatever the fit and the part areas.
+    if (options.max_foreign_border > 0 && skeleton.foreign_border > options.max_foreign_border &&
+        nearest.foreign_border >= 0 && nearest.foreign_border < skeleton.foreign_border)
+        return {"nearest", number(100 * skeleton.foreign_border) +
+                               "% of the skeleton result's part borders lie between parts that do "
+                               "not touch on the source (> " +
+                               number(100 * options.max_foreign_border) + "%; the rigid result's " +
+                               number(100 * nearest.foreign_border) + "%)"};
     const bool loose = !(nearest.chamfer >= 0 && nearest.chamfer <= options.trust_chamfer);
     // The part areas of the nearest realization: whether the chain can give plausible parts here.
     const bool several = skeleton.least_share_distance >= 0;
@@ -263,6 +273,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
                    thicknesses = nlohmann::json::array(), matched = nlohmann::json::array(),
                    leaf_costs = nlohmann::json::array(), consensus = nlohmann::json::array(),
                    layouts = nlohmann::json::array(), residuals = nlohmann::json::array(),
+                   foreign = nlohmann::json::array(),
                    matched_owned = nlohmann::json::array();
     for (const RealizationRecord& r : realizations) {
         // a realization's value, or null when it failed or (`known` false) has none
@@ -284,6 +295,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
         distances.push_back(value(r.score.share_distance));
         thicknesses.push_back(value(r.score.thickness_distance));
         layouts.push_back(value(r.score.layout_distance, r.score.layout_distance >= 0));
+        foreign.push_back(value(r.score.foreign_border, r.score.foreign_border >= 0));
         names.push_back(r.name);
         if (!r.score.ok)
             report.warn("skeleton_realization_failed",
@@ -298,6 +310,7 @@ nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& reali
             {"share_distance", distances},
             {"thickness_distance", thicknesses},
             {"layout_distance", layouts},
+            {"foreign_border", foreign},
             {"agreement", kept && k < static_cast<int>(pairwise.size()) ? nlohmann::json(pairwise[k])
                                                                         : nlohmann::json()},
             {"matched_share", matched},

@@ -37,6 +37,7 @@ struct AutoOptions {
     bool compare_when_tight = true;    //!< on a close rigid fit (chamfer <= trust_chamfer), a plausible skeleton result (part areas as above; below the matched share see compare_below_matched) is still kept when it measures clearly better by the same test as compare_below_matched (false: the close fit decides outright)
     bool matched_by_ownership = true;  //!< a target node counts towards the matched share when its matched source node owns a labelled vertex (the skeleton's owned vertices, skeleton.spread_ownership), not only when labelled vertices collapsed into it (a limb's link nodes mostly have none); false: only the latter (before stop 39)
     double foreign_border_gain = 0.05;  //!< on a close rigid fit, a plausible skeleton result is also kept when the rigid result's share of border length between parts that do not touch on the source (foreign_border_share, layout.h: a hand beside a thigh) exceeds the skeleton result's by at least this (0 = off)
+    double max_foreign_border = 0.5;   //!< a skeleton result is implausible (nearest decides, whatever the fit) when more than this share of its border length lies between parts that do not touch on the source and the rigid result's share is smaller (0 = off)
     double foreign_border_min_share = 0.01;  //!< a pair of parts touches on the source when at least this share of the source's border length lies between them
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_matched_share,
@@ -47,7 +48,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AutoOptions, trust_chamfer, min_
                                                 compare_when_tight, fallback_needs_nearer_parts,
                                                 fallback_needs_nearer_rigid, matched_by_voters,
                                                 matched_by_ownership, foreign_border_gain,
-                                                foreign_border_min_share)
+                                                max_foreign_border, foreign_border_min_share)
 
 //! Share of the total area per label value (unassigned triangles count in the total; label
 //! values may be sparse, hence a map).
@@ -73,6 +74,7 @@ struct RealizationScore {
     double matched_owned_share = -1.0;  //!< the same counted by ownership (AutoOptions::matched_by_ownership); -1: unknown
     double consensus = -1.0;          //!< mean label agreement (area share) with the other realizations that ran; -1: unknown (no other)
     double anchored_residual = -1.0;  //!< the anchored labels' residual (anchored.h); -1: unknown, adds nothing
+    double foreign_border = -1.0;     //!< share of its border length between parts that do not touch on the source (layout.h); -1: not measured (skeleton_transfer.foreign_weight 0), adds nothing
     double layout_distance = -1.0;    //!< how differently from the source's its parts lie apart along the surface (layout.h; 0 = alike); -1: not measured (skeleton_transfer.layout_weight 0), adds nothing
 };
 
@@ -84,19 +86,22 @@ inline double judged_distance(double share_distance, double thickness_distance,
 }
 
 //! How much each of a realization's measures counts in what its choice minimises
-//! (skeleton_transfer.thickness_weight, matched_weight, consensus_weight, layout_weight, residual_weight).
+//! (skeleton_transfer.thickness_weight, matched_weight, consensus_weight, layout_weight,
+//! residual_weight, foreign_weight).
 struct RealizationWeights {
     double thickness = 1.0;
     double matched = 0.0;
     double consensus = 0.0;
     double layout = 0.0;
     double residual = 0.0;
+    double foreign = 0.0;
 };
 
 //! What the realization choice minimises for one realization: share_distance + thickness x
 //! thickness_distance - matched x matched_share (an unknown share counts as 0) + consensus x
 //! (1 - consensus) (an unknown consensus adds nothing) + layout x layout_distance (an
-//! unmeasured one adds nothing) + residual x anchored_residual (an unknown one adds nothing).
+//! unmeasured one adds nothing) + residual x anchored_residual (an unknown one adds nothing) +
+//! foreign x foreign_border (an unmeasured one adds nothing).
 double realization_objective(const RealizationScore& score, const RealizationWeights& weights);
 
 //! The realization to keep: the first of the least realization_objective among those that ran;
@@ -149,8 +154,8 @@ struct RealizationRecord {
 
 //! The report record `skeleton_second_opinion` of the realizations: `chosen` (the name of
 //! realization k), `realizations`, per realization `share_distance`, `thickness_distance`,
-//! `matched_share`, `consensus`, `layout_distance` and `log10_leaf_cost` (null for a failed one
-//! or one without the value),
+//! `matched_share`, `consensus`, `layout_distance`, `foreign_border` and `log10_leaf_cost` (null
+//! for a failed one or one without the value),
 //! `pairwise_agreement` (as given) and `agreement` (its row k). Each failed realization also
 //! gives a warning `skeleton_realization_failed` naming it and its error.
 nlohmann::json second_opinion_record(const std::vector<RealizationRecord>& realizations, int k,

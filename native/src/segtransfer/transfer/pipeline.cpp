@@ -158,7 +158,7 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
 
 // A target's body (alignment_body) and the part area shares of its labels on it: the
 // plausibility of the part areas is judged on the body, the small pieces only repeat the part
-// of the body around them. `with_layout`: also the edges the part layout is measured along.
+// of the body around them, and the edges the part layout and borders are measured along.
 class TargetBody {
 public:
     TargetBody(const Mesh& mesh, const ProxyOptions& options, Report& report)
@@ -262,6 +262,7 @@ struct PreparedSource::Impl {
         double share_distance = 1.0;
         double thickness_distance = 0.0;
         double layout_distance = -1.0;  // with the second opinion and layout_weight (layout.h)
+        double foreign_border = -1.0;   // with the second opinion and foreign_weight (layout.h)
         double least_share_distance = -1.0;  // with the second opinion: over the realizations
         double voters_matched_share = -1.0;  // with the vote: the voters' largest matched share
         // with the second opinion: every realization's labels (failed ones left out), by name
@@ -357,6 +358,9 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             StageTimer timer(run_report, "layout");
             run.layout_distance = layout_distance(layout, shares, body->layout(run.labels));
         }
+        if (so.foreign_weight > 0)
+            run.foreign_border = foreign_border_share(
+                borders, body->borders(run.labels), options.auto_method.foreign_border_min_share);
     };
     // The result's borders snapped (border_snap), after every judgement of the realizations;
     // on the target welded, so that split seams do not cut its surface apart.
@@ -446,6 +450,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         scores.push_back({!r.error, r.run.share_distance, r.run.thickness_distance,
                           correspondences.back() ? matched_share_of(*correspondences.back()) : -1.0});
         scores.back().layout_distance = r.run.layout_distance;
+        scores.back().foreign_border = r.run.foreign_border;
         if (const nlohmann::json* st = correspondences.back()) {
             scores.back().matched_owned_share = matched_share_of(*st, true);
             scores.back().anchored_residual = anchored_residual_of(*st);
@@ -468,7 +473,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const std::vector<double> consensus = realization_consensus(pairwise);
     for (size_t i = 0; i < n; ++i) scores[i].consensus = consensus[i];
     const RealizationWeights weighed{so.thickness_weight, so.matched_weight, so.consensus_weight,
-                                     so.layout_weight, so.residual_weight};
+                                     so.layout_weight, so.residual_weight, so.foreign_weight};
     const int k = choose_realization(scores, weighed);
     if (k < 0) std::rethrow_exception(runs[0].error);
     const Realization& chosen = runs[k];
@@ -681,9 +686,12 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
     check_border_snap_options(options.border_snap);
     require_finite_non_negative(options.skeleton_transfer.residual_weight,
                                 "skeleton_transfer.residual_weight");
+    require_finite_non_negative(options.skeleton_transfer.foreign_weight,
+                                "skeleton_transfer.foreign_weight");
     require_finite_non_negative(options.skeleton_transfer.vote_temperature,
                                 "skeleton_transfer.vote_temperature");
     require_finite_non_negative(options.auto_method.foreign_border_gain, "auto.foreign_border_gain");
+    require_finite_non_negative(options.auto_method.max_foreign_border, "auto.max_foreign_border");
     if (!(options.auto_method.foreign_border_min_share >= 0.0 &&
           options.auto_method.foreign_border_min_share <= 1.0))
         throw InputError("option 'auto.foreign_border_min_share' must be in 0..1");
