@@ -942,6 +942,42 @@ TEST(SkeletonSecondOpinion, EachRealizationsResidualIsRecordedAndALargeWeightKee
                    [](TransferOptions& o, double v) { o.skeleton_transfer.residual_weight = v; });
 }
 
+TEST(SkeletonSecondOpinion, TheForeignBorderShareCountsInTheChoiceAndIsRecorded) {
+    // nearer part areas (0.10 against 0.15) but 40% of the borders between parts that do not
+    // touch on the source: with foreign_weight 0.5, 0.30 against 0.15
+    std::vector<RealizationScore> scores = {{true, 0.10, 0.0}, {true, 0.15, 0.0}};
+    scores[0].foreign_border = 0.4;
+    RealizationWeights weights;
+    EXPECT_EQ(choose_realization(scores, weights), 0);
+    weights.foreign = 0.5;
+    EXPECT_EQ(choose_realization(scores, weights), 1);
+    EXPECT_NEAR(realization_objective(scores[0], weights), 0.30, 1e-12);
+    scores[0].foreign_border = -1.0;  // not measured: adds nothing
+    EXPECT_EQ(choose_realization(scores, weights), 0);
+    EXPECT_DOUBLE_EQ(SkeletonTransferOptions{}.foreign_weight, 0.0);
+    // On a posed figure every realization's share is recorded (in [0, 1]) when it is weighed,
+    // null when it is not.
+    const PosedPair pair = posed_pair();
+    for (const double weight : {0.0, 1.0}) {
+        const TargetResult result = transfer_two_draws(pair, "skeleton", [&](TransferOptions& o) {
+            o.skeleton_transfer.foreign_weight = weight;
+        });
+        ASSERT_TRUE(result.ok) << result.error;
+        const auto& d = result.report.data().at("skeleton_second_opinion");
+        ASSERT_EQ(d.at("foreign_border").size(), d.at("realizations").size());
+        for (const auto& f : d.at("foreign_border")) {
+            if (weight == 0.0) {
+                EXPECT_TRUE(f.is_null());
+            } else {
+                ASSERT_TRUE(f.is_number());
+                EXPECT_TRUE(f.get<double>() >= 0.0 && f.get<double>() <= 1.0) << f;
+            }
+        }
+    }
+    expect_refused(pair, {-0.5, std::numeric_limits<double>::infinity()}, "foreign_weight",
+                   [](TransferOptions& o, double v) { o.skeleton_transfer.foreign_weight = v; });
+}
+
 TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
     // With the vote, auto's rules read the largest matched share among the voting realizations
     // (auto.matched_by_voters); the kept one's is recorded beside it. Off: the kept one's.
