@@ -219,6 +219,10 @@ int run_bench(const BenchArgs& args) {
             pj["seconds"] = r.seconds;
             pj["CD"] = metrics[i].cd;
             pj["RI"] = metrics[i].ri;
+            if (!t.humans.empty()) {  // the benchmark's own labels scored the same way
+                pj["reference_CD"] = reference[i].cd;
+                pj["reference_RI"] = reference[i].ri;
+            }
             pj["data"] = r.report.data();  // what the method measured (alignment, matching, ...)
             for (const auto& [method, labels] : r.alternatives)  // `auto`: every method it ran
                 pj["alternatives"][method] =

@@ -80,3 +80,20 @@ def test_match_benchmark_scores_the_kept_realization_and_writes_the_details(cli,
     # The table's two agreements are the kept and the first realization's.
     assert abs(float(cells["agreement"]) - realizations[pair["chosen"]]["agreement"]) < 1e-4
     assert abs(float(cells["agreement_first"]) - realizations[0]["agreement"]) < 1e-4
+
+
+def test_each_pair_records_what_the_benchmarks_own_labels_score(cli, tmp_path):
+    """With human segmentations (seg/<id>/<id>_<k>.seg) every pair has the reference's Cut
+    Discrepancy and Rand Index error beside its own: the truth scored against itself is 0."""
+    psb = make_psb(tmp_path / "psb")
+    lines = (psb / "labels" / "Blob" / "2_labels.txt").read_text().splitlines()
+    faces = {int(f): k for k in range(0, len(lines), 2) for f in lines[k + 1].split()}
+    (psb / "seg" / "2").mkdir(parents=True)
+    (psb / "seg" / "2" / "2_0.seg").write_text(
+        "\n".join(str(faces[f] // 2) for f in sorted(faces)) + "\n")
+    run = subprocess.run([cli, "bench", "--psb", str(psb), "--method", "nearest", "--json",
+                          str(tmp_path / "b.json")], capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    (pair,) = json.loads((tmp_path / "b.json").read_text())["pairs"]
+    assert pair["reference_CD"] == 0.0 and pair["reference_RI"] == 0.0
+    assert pair["RI"] >= 0.0 and pair["CD"] >= 0.0
