@@ -274,6 +274,8 @@ TEST(AutoMethod, ResultsWithPartsSideBySideThatDoNotTouchOnTheSourceLose) {
     EXPECT_EQ(c.method, "nearest");
     EXPECT_NE(c.reason.find("of the skeleton result's part borders"), std::string::npos) << c.reason;
     EXPECT_EQ(choose_auto(loose_rigid, scrambled, off_too(o), 1.0).method, "skeleton");
+    EXPECT_TRUE(scrambled_skeleton(loose_rigid, scrambled, o));  // nor guides the rigid alignment
+    EXPECT_FALSE(scrambled_skeleton(loose_rigid, scrambled, off_too(o)));
     loose_rigid.foreign_border = 0.9;  // the rigid result is no better
     EXPECT_EQ(choose_auto(loose_rigid, scrambled, o, 1.0).method, "skeleton");
     loose_rigid.foreign_border = 0.35;

@@ -173,14 +173,19 @@ PartComparison compare_parts(const AutoCandidate& nearest, const AutoCandidate& 
 
 }  // namespace
 
+bool scrambled_skeleton(const AutoCandidate& nearest, const AutoCandidate& skeleton,
+                        const AutoOptions& options) {
+    return options.max_foreign_border > 0 && skeleton.foreign_border > options.max_foreign_border &&
+           nearest.foreign_border >= 0 && nearest.foreign_border < skeleton.foreign_border;
+}
+
 AutoChoice choose_auto(const AutoCandidate& nearest, const AutoCandidate& skeleton,
                        const AutoOptions& options, double thickness_weight) {
     if (!skeleton.ok)
         return {"nearest", "the skeleton method failed on this target (" + skeleton.error + ")"};
     // Most borders between parts that do not touch on the source: the parts are scrambled (a
     // bust's skeleton carries no part structure), whatever the fit and the part areas.
-    if (options.max_foreign_border > 0 && skeleton.foreign_border > options.max_foreign_border &&
-        nearest.foreign_border >= 0 && nearest.foreign_border < skeleton.foreign_border)
+    if (scrambled_skeleton(nearest, skeleton, options))
         return {"nearest", number(100 * skeleton.foreign_border) +
                                "% of the skeleton result's part borders lie between parts that do "
                                "not touch on the source (> " +

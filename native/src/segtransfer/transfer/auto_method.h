@@ -196,6 +196,12 @@ struct AutoChoice {
     std::string reason;  //!< one sentence for the report
 };
 
+//! Rule 1b (options.max_foreign_border): more than that share of the skeleton result's border
+//! length lies between parts that do not touch on the source, and the rigid result's share is
+//! smaller. Such a result is refused, and does not guide the choice among rigid alignments.
+bool scrambled_skeleton(const AutoCandidate& nearest, const AutoCandidate& skeleton,
+                        const AutoOptions& options);
+
 //! The decision rule (documented in docs/stages/auto.md). `nearest` must be ok; a failed
 //! skeleton candidate falls back to nearest. `thickness_weight` weighs the part thicknesses
 //! against the part areas where the two results are compared (skeleton_transfer's).

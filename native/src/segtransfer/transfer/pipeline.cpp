@@ -162,10 +162,10 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
 class TargetBody {
 public:
     TargetBody(const Mesh& mesh, const ProxyOptions& options, Report& report)
-        : body_(&alignment_body(mesh, options, storage_, kept_)) {
+        : body_(&alignment_body(mesh, options, storage_, kept_)),
+          edges_(build_mesh_edges(*body_)) {
         StageTimer timer(report, "thickness");
         thickness_ = triangle_thickness(*body_);
-        edges_ = build_mesh_edges(*body_);
     }
     TargetBody(const TargetBody&) = delete;
     TargetBody& operator=(const TargetBody&) = delete;
@@ -576,7 +576,16 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     size_t guided = 0;  // which alignment candidate labels the rigid result
     const std::vector<double> areas = triangle_areas(target);  // for every agreement below
     RealizationScore rigid_score = judge(body, rigid.triangle_labels);  // of the labels kept
-    if (skel.ok && ao.guide_rigid) {
+    const double touching = ao.foreign_border_min_share;
+    auto foreign_border = [&](const std::vector<int>& labels) {
+        return foreign_border_share(borders, body.borders(labels), touching);
+    };
+    rigid.foreign_border = foreign_border(rigid.triangle_labels);
+    if (skel.ok) skel.foreign_border = foreign_border(skel.triangle_labels);
+    // A scrambled skeleton result (rule 1b against the best-fitting alignment) guides nothing.
+    const bool scrambled = skel.ok && scrambled_skeleton(rigid, skel, ao);
+    if (scrambled && ao.guide_rigid) report.data()["auto_guided"] = {{"skipped", "scrambled"}};
+    if (skel.ok && ao.guide_rigid && !scrambled) {
         const double first = label_agreement(areas, rigid.triangle_labels, skel.triangle_labels);
         double best = first + ao.min_agreement_gain;  // to beat
         const RealizationScore best_fit = rigid_score;
@@ -607,15 +616,11 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
                                         {"agreement_unguided", first}};
         result.alternatives["nearest_guided"] =
             polygon_labels_from_triangles(target, rigid.triangle_labels);
+        if (chosen > 0) rigid.foreign_border = foreign_border(rigid.triangle_labels);
     }
     rigid.share_distance = rigid_score.share_distance;
     rigid.thickness_distance = rigid_score.thickness_distance;
-    const double touching = ao.foreign_border_min_share;
-    rigid.foreign_border = foreign_border_share(borders, body.borders(rigid.triangle_labels), touching);
-    if (skel.ok) {
-        skel.agreement = label_agreement(areas, rigid.triangle_labels, skel.triangle_labels);
-        skel.foreign_border = foreign_border_share(borders, body.borders(skel.triangle_labels), touching);
-    }
+    if (skel.ok) skel.agreement = label_agreement(areas, rigid.triangle_labels, skel.triangle_labels);
     nlohmann::json rigid_agreements = nlohmann::json::object();  // for the record
     for (const auto& [name, labels] : realizations)
         rigid_agreements[name] = label_agreement(areas, rigid.triangle_labels, labels);
@@ -727,11 +732,13 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                       : part_area_shares(source, tri_labels);
         if (options.method != "nearest") {  // the skeleton realizations and auto judge by it
             const Mesh& measured = body_labelled ? aligned : source;
-            StageTimer thickness_timer(report, "thickness");
-            impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
-                                                      body_labelled ? body_labels : tri_labels);
-            const MeshEdges edges = build_mesh_edges(measured);
             const std::vector<int>& measured_labels = body_labelled ? body_labels : tri_labels;
+            {
+                StageTimer thickness_timer(report, "thickness");
+                impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
+                                                          measured_labels);
+            }
+            const MeshEdges edges = build_mesh_edges(measured);
             if (options.skeleton_transfer.layout_weight > 0)
                 impl_->layout = part_layout(measured, edges, measured_labels);
             impl_->borders = part_borders(measured, edges, measured_labels);
