@@ -78,6 +78,15 @@ TargetResult transfer_two_draws(const PosedPair& pair, const std::string& method
     return transfer_posed(pair, o);
 }
 
+// `auto` by transfer_two_draws with every realization voting, then `set`.
+template <class Set>
+TargetResult auto_every_realization_voting(const PosedPair& pair, Set&& set) {
+    return transfer_two_draws(pair, "auto", [&](TransferOptions& o) {
+        o.skeleton_transfer.vote_temperature = 1e6;
+        set(o);
+    });
+}
+
 // Preparing the source with `set(options, value)` for each bad value is an input error that
 // names the option.
 template <class Set>
@@ -985,8 +994,7 @@ TEST(SkeletonSecondOpinion, AutoReadsTheBestExplainedVotersMatchedShare) {
     // (auto.matched_by_voters); the kept one's is recorded beside it. Off: the kept one's.
     const PosedPair pair = posed_pair();
     for (const bool by_voters : {true, false}) {
-        const TargetResult r = transfer_two_draws(pair, "auto", [&](TransferOptions& o) {
-            o.skeleton_transfer.vote_temperature = 1e6;  // every realization votes
+        const TargetResult r = auto_every_realization_voting(pair, [&](TransferOptions& o) {
             o.auto_method.matched_by_voters = by_voters;
             o.auto_method.matched_by_ownership = false;  // the shares read below: matched_share
         });
@@ -1017,10 +1025,8 @@ TEST(SkeletonSecondOpinion, AutoCountsMatchedNodesByOwnershipWhenAsked) {
     // voters' largest such share. Off: only source nodes with labelled collapsed vertices count.
     const PosedPair pair = posed_pair();
     for (const bool by_ownership : {true, false}) {
-        const TargetResult r = transfer_two_draws(pair, "auto", [&](TransferOptions& o) {
-            o.skeleton_transfer.vote_temperature = 1e6;  // every realization votes
-            o.auto_method.matched_by_ownership = by_ownership;
-        });
+        const TargetResult r = auto_every_realization_voting(
+            pair, [&](TransferOptions& o) { o.auto_method.matched_by_ownership = by_ownership; });
         ASSERT_TRUE(r.ok);
         const auto& so = r.report.data().at("skeleton_second_opinion");
         double nodes = -1, owned = -1;

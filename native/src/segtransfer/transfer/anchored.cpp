@@ -187,9 +187,8 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
     std::vector<LocalMotion> motion;
     std::vector<int> anchor;
     node_motions(ss, ts, all, match_of, o, mark, stamp, motion, anchor);
-    // Source vertices with a labelled triangle near each source node, built when first needed.
-    // Only nodes with a counterpart count: a source part the target lacks (a tail) has none,
-    // and the target must not get it.
+    // Source vertices on a labelled triangle. Only those of nodes with a counterpart are
+    // candidates: a source part the target lacks (a tail) has none, and the target must not get it.
     const std::vector<char> labelled_vertex = labelled_vertices(source, source_triangle_labels);
     // Allowed source nodes per anchor source node (matched, within search_hops), as a mask over
     // the source nodes; and a kd-tree over the eligible vertices (labelled, owned by a matched

@@ -282,6 +282,12 @@ struct PreparedSource::Impl {
         return {true, share_distance(body.shares(labels), shares),
                 thickness_distance(thickness, shares, body.thickness(labels))};
     }
+    // The share of a labelling's border length between parts that do not touch on the source
+    // (foreign_border_share), on the target's body.
+    double foreign_border(const TargetBody& body, const std::vector<int>& labels) const {
+        return foreign_border_share(borders, body.borders(labels),
+                                    options.auto_method.foreign_border_min_share);
+    }
     // judge() as one distance (judged_distance with skeleton_transfer.thickness_weight): what
     // the piece repair and auto's per-part fallback compare labellings by.
     LabelFarness judged(const TargetBody& body) const {
@@ -358,9 +364,7 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
             StageTimer timer(run_report, "layout");
             run.layout_distance = layout_distance(layout, shares, body->layout(run.labels));
         }
-        if (so.foreign_weight > 0)
-            run.foreign_border = foreign_border_share(
-                borders, body->borders(run.labels), options.auto_method.foreign_border_min_share);
+        if (so.foreign_weight > 0) run.foreign_border = foreign_border(*body, run.labels);
     };
     // The result's borders snapped (border_snap), after every judgement of the realizations;
     // on the target welded, so that split seams do not cut its surface apart.
@@ -576,12 +580,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     size_t guided = 0;  // which alignment candidate labels the rigid result
     const std::vector<double> areas = triangle_areas(target);  // for every agreement below
     RealizationScore rigid_score = judge(body, rigid.triangle_labels);  // of the labels kept
-    const double touching = ao.foreign_border_min_share;
-    auto foreign_border = [&](const std::vector<int>& labels) {
-        return foreign_border_share(borders, body.borders(labels), touching);
-    };
-    rigid.foreign_border = foreign_border(rigid.triangle_labels);
-    if (skel.ok) skel.foreign_border = foreign_border(skel.triangle_labels);
+    rigid.foreign_border = foreign_border(body, rigid.triangle_labels);
+    if (skel.ok) skel.foreign_border = foreign_border(body, skel.triangle_labels);
     // A scrambled skeleton result (rule 1b against the best-fitting alignment) guides nothing.
     const bool scrambled = skel.ok && scrambled_skeleton(rigid, skel, ao);
     if (scrambled && ao.guide_rigid) report.data()["auto_guided"] = {{"skipped", "scrambled"}};
@@ -616,7 +616,7 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
                                         {"agreement_unguided", first}};
         result.alternatives["nearest_guided"] =
             polygon_labels_from_triangles(target, rigid.triangle_labels);
-        if (chosen > 0) rigid.foreign_border = foreign_border(rigid.triangle_labels);
+        if (chosen > 0) rigid.foreign_border = foreign_border(body, rigid.triangle_labels);
     }
     rigid.share_distance = rigid_score.share_distance;
     rigid.thickness_distance = rigid_score.thickness_distance;
@@ -738,10 +738,15 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                 impl_->thickness = part_thickness_profile(measured, triangle_thickness(measured),
                                                           measured_labels);
             }
-            const MeshEdges edges = build_mesh_edges(measured);
-            if (options.skeleton_transfer.layout_weight > 0)
-                impl_->layout = part_layout(measured, edges, measured_labels);
-            impl_->borders = part_borders(measured, edges, measured_labels);
+            // the part layout and borders, where something reads them
+            const bool layout = options.skeleton_transfer.layout_weight > 0;
+            const bool borders =
+                options.method == "auto" || options.skeleton_transfer.foreign_weight > 0;
+            if (layout || borders) {
+                const MeshEdges edges = build_mesh_edges(measured);
+                if (layout) impl_->layout = part_layout(measured, edges, measured_labels);
+                if (borders) impl_->borders = part_borders(measured, edges, measured_labels);
+            }
         }
     }
     impl_->triangle_labels = tri_labels;
