@@ -26,7 +26,7 @@ struct CorrespondOptions {
     double cluster_threshold = 0.25;  //!< link clustering stops when the closest two clusters' volume descriptors differ by more than this x their mean length (average linkage)
     double link_vector_radius = 1.0;  //!< local link vectors are cut at this x the node's inscribed-ball radius (4.3.2)
     double planar_tolerance = 0.1;    //!< smallest / largest singular value of A_pq below which the link vectors are coplanar: a reflection cannot be told from a rotation, so the nearest proper rotation is used instead of rejecting (4.3.2)
-    double orientation_prior = 0.25;  //!< weight (per link vector) of the previous node pair's rotation in the rotation fit: keeps left and right consistent where a node's links are coplanar (ours)
+    double orientation_prior = 0.5;   //!< weight (per link vector) of the previous node pair's rotation in the rotation fit: keeps left and right consistent where a node's links are coplanar (ours)
     double volume_weight = 1.0;       //!< C_link is multiplied by 1 + this x the mean relative volume-descriptor difference of the matched links (ours; 0 = thesis)
     int max_start_pairs = 4;          //!< most start pairs explored (the lowest C_node below t_in; the best one when none is)
     double branch_tolerance = 0.5;    //!< a link correspondence costing at most (1 + this) x the best at its node pair is explored as a branch of the tree (4.1)
