@@ -156,14 +156,25 @@ const Mesh& alignment_body(const Mesh& mesh, const ProxyOptions& options, Mesh& 
     return body_without_small_pieces(find_pieces(mesh, options), mesh, storage, kept) ? storage : mesh;
 }
 
+// Whether anything reads the part layout (skeleton_transfer.layout_weight) or the part borders
+// (auto's rules, skeleton_transfer.foreign_weight): then the source's profiles and each target
+// body's edges are built.
+bool measures_layout(const TransferOptions& options) {
+    return options.skeleton_transfer.layout_weight > 0;
+}
+bool measures_borders(const TransferOptions& options) {
+    return options.method == "auto" || options.skeleton_transfer.foreign_weight > 0;
+}
+
 // A target's body (alignment_body) and the part area shares of its labels on it: the
 // plausibility of the part areas is judged on the body, the small pieces only repeat the part
-// of the body around them, and the edges the part layout and borders are measured along.
+// of the body around them; with `with_edges`, also the edges the part layout and borders are
+// measured along (layout() and borders() need them).
 class TargetBody {
 public:
-    TargetBody(const Mesh& mesh, const ProxyOptions& options, Report& report)
-        : body_(&alignment_body(mesh, options, storage_, kept_)),
-          edges_(build_mesh_edges(*body_)) {
+    TargetBody(const Mesh& mesh, const ProxyOptions& options, bool with_edges, Report& report)
+        : body_(&alignment_body(mesh, options, storage_, kept_)) {
+        if (with_edges) edges_ = build_mesh_edges(*body_);
         StageTimer timer(report, "thickness");
         thickness_ = triangle_thickness(*body_);
     }
@@ -181,11 +192,11 @@ public:
     }
     LayoutProfile layout(const std::vector<int>& triangle_labels) const {
         std::vector<int> storage;
-        return part_layout(*body_, edges_, on_body(triangle_labels, storage));
+        return part_layout(*body_, edges_.value(), on_body(triangle_labels, storage));
     }
     BorderProfile borders(const std::vector<int>& triangle_labels) const {
         std::vector<int> storage;
-        return part_borders(*body_, edges_, on_body(triangle_labels, storage));
+        return part_borders(*body_, edges_.value(), on_body(triangle_labels, storage));
     }
 
 private:
@@ -203,7 +214,7 @@ private:
     std::vector<int> kept_;
     const Mesh* body_;
     std::vector<double> thickness_;  // per triangle of *body_
-    MeshEdges edges_;                // of *body_
+    std::optional<MeshEdges> edges_;  // of *body_, when built
 };
 
 // An option that must be a finite number >= 0: InputError naming it otherwise.
@@ -330,7 +341,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
     const bool two = so.second_opinion;
     std::optional<TargetBody> own;
     if (!body && two)
-        body = &own.emplace(target, options.proxy, report);
+        body = &own.emplace(target, options.proxy,
+                            measures_layout(options) || measures_borders(options), report);
     // The target welded (split seams would cut its pieces and its surface apart), for the piece
     // counts (with its edges) and the border snapping.
     const bool repair = body && two && so.repair_pieces;
@@ -543,7 +555,8 @@ std::vector<int> PreparedSource::Impl::automatic(const Mesh& target, const Progr
     Report& report = result.report;
     const AutoOptions& ao = options.auto_method;
     const Progress align_progress = sub_progress(progress, 0.0, 0.15);
-    const TargetBody body(target, options.proxy, report);
+    const TargetBody body(target, options.proxy,
+                          measures_layout(options) || measures_borders(options), report);
     const std::vector<RigidAlignment> alignments =
         nearest_source->align_candidates(body.mesh(), align_progress, report);
     AutoCandidate rigid;
@@ -739,9 +752,7 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                                           measured_labels);
             }
             // the part layout and borders, where something reads them
-            const bool layout = options.skeleton_transfer.layout_weight > 0;
-            const bool borders =
-                options.method == "auto" || options.skeleton_transfer.foreign_weight > 0;
+            const bool layout = measures_layout(options), borders = measures_borders(options);
             if (layout || borders) {
                 const MeshEdges edges = build_mesh_edges(measured);
                 if (layout) impl_->layout = part_layout(measured, edges, measured_labels);
