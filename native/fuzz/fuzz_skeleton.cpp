@@ -53,6 +53,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     skeleton.node_spacing = in.ConsumeIntegralInRange<int>(1, 20) * 0.01;
     skeleton.prune_rounds = in.ConsumeIntegralInRange<int>(0, 8);
     skeleton.extremity_reach = in.ConsumeIntegralInRange<int>(0, 3) * 0.6;
+    skeleton.junction_merge = in.ConsumeIntegralInRange<int>(0, 4) * 1.0;
+    skeleton.junction_merge_rounds = in.ConsumeIntegralInRange<int>(0, 3);
     CorrespondOptions correspond;
     correspond.k = in.ConsumeIntegralInRange<int>(1, 10);
     correspond.max_tree_nodes = in.ConsumeIntegralInRange<int>(1, 60);

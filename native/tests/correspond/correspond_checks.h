@@ -43,13 +43,13 @@ struct Prepared {
     std::vector<int> node_part;  //!< per skeleton node: index into shape.parts (majority), -1
 };
 
-inline Prepared prepare(const fixtures::ShapeParams& params) {
+inline Prepared prepare(const fixtures::ShapeParams& params, const SkeletonOptions& skeleton = {}) {
     Prepared p;
     p.shape = fixtures::make_shape(params);
     p.mesh = fixtures::to_mesh(p.shape);
     Report report;
     p.functions = analyse_surface(p.mesh, AnalysisOptions{}, Progress(), report);
-    p.skeleton = extract_skeleton(p.mesh, p.functions, SkeletonOptions{}, Progress(), report);
+    p.skeleton = extract_skeleton(p.mesh, p.functions, skeleton, Progress(), report);
     std::vector<int> triangle_part(p.mesh.triangle_count());
     for (int t = 0; t < p.mesh.triangle_count(); ++t)
         triangle_part[t] = p.shape.face_part[p.mesh.triangle_polygon[t]];

@@ -398,17 +398,21 @@ TEST(CorrespondShapes, RenumberingTheTargetChangesNoPair) {
 // on both sides (the torso contracts to a short stub between two junctions); with
 // pair_cluster_links the stub is matched to the target's stub, in the direction the legs give
 // (the source stub's end at the hind legs meets the target stub's end at the hind legs); without
-// it the stub stays unmatched, as in the thesis.
+// it the stub stays unmatched, as in the thesis. The stubs are shorter than a radius here, so
+// the skeletons are made without junction merging (which would make each pair one junction);
+// the PSB torso stubs are mostly longer than that (docs/stages/skeleton.md, step 5b).
 TEST(CorrespondShapes, ATorsoStubInsideAClusterPairIsMatchedToTheTargetsStub) {
     fixtures::ShapeParams base;
     base.fine_names = true;
     base.target_faces = 8000;
     base.body = fixtures::Body::Quadruped;
-    const test::Prepared src = test::prepare(base);
+    SkeletonOptions unmerged;
+    unmerged.junction_merge = 0.0;
+    const test::Prepared src = test::prepare(base, unmerged);
     fixtures::ShapeParams p = base;
     p.seed = 22;
     p.pose = 1.0;
-    const test::Prepared tgt = test::prepare(p);
+    const test::Prepared tgt = test::prepare(p, unmerged);
     const int torso = src.shape.find_part("torso");
     auto stub = [&](const test::Prepared& x) {  // the shortest torso link between two junctions
         int found = -1;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 using namespace segtransfer;
@@ -96,6 +97,73 @@ TEST(Skeleton, QuadrupedWithoutEarsHasATerminalInEveryExtremity) {
     EXPECT_LE(c.worst_axis_junction_ratio, 1.0) << c.text;
 }
 
+// Step 5b: the generated quadruped's head leaves its two ears' junctions less than a radius
+// apart (and its hips and shoulders a junction pair each). Merged, no link between two
+// junctions is shorter than the larger of their radii; every vertex is still owned once and
+// every extremity keeps its terminal. With no merge allowed the bound is reported.
+TEST(Skeleton, JunctionsLessThanARadiusApartBecomeOne) {
+    fixtures::ShapeParams p;
+    p.body = fixtures::Body::Quadruped;
+    p.fine_names = true;
+    p.target_faces = 8000;
+    const fixtures::Shape shape = fixtures::make_shape(p);
+    const Mesh m = fixtures::to_mesh(shape);
+    auto shortest_junction_link = [](const Skeleton& s) {  // length / the larger radius
+        double best = std::numeric_limits<double>::infinity();
+        for (int l = 0; l < static_cast<int>(s.links.size()); ++l) {
+            const auto& n = s.links[l].nodes;
+            if (n.front() == n.back() || !s.is_junction(n.front()) || !s.is_junction(n.back())) continue;
+            best = std::min(best, s.link_length(l) / std::max(s.nodes[n.front()].radius, s.nodes[n.back()].radius));
+        }
+        return best;
+    };
+    SkeletonOptions off;
+    off.junction_merge = 0.0;
+    const Result apart = run(m, off);
+    const Result merged = run(m);
+    const test::SkeletonSummary a = test::summarise(apart.s), b = test::summarise(merged.s);
+    std::printf("apart: %d junctions, shortest junction link %.2f radii; merged: %d junctions (%g merges), %.2f\n",
+                a.junctions, shortest_junction_link(apart.s), b.junctions,
+                merged.report.counter("skeleton.junctions_merged"), shortest_junction_link(merged.s));
+    EXPECT_LT(shortest_junction_link(apart.s), 1.0);
+    EXPECT_GE(shortest_junction_link(merged.s), 1.0);
+    EXPECT_GT(merged.report.counter("skeleton.junctions_merged"), 0.0);
+    EXPECT_LT(b.junctions, a.junctions);
+    EXPECT_EQ(b.terminals, a.terminals);
+    EXPECT_EQ(merged.s.component_count(), 1);
+    EXPECT_TRUE(test::every_vertex_owned_once(merged.s, m.vertex_count()));
+    const test::ShapeCheck c = test::check_against_shape(merged.s, merged.f, m, shape);
+    EXPECT_EQ(c.extremities_without_terminal, 0) << c.text;
+    EXPECT_FALSE(merged.report.has("skeleton_merge_bound"));
+
+    SkeletonOptions bounded;
+    bounded.junction_merge_rounds = 0;
+    const Result stopped = run(m, bounded);
+    EXPECT_TRUE(stopped.report.has("skeleton_merge_bound"));
+    EXPECT_EQ(test::summarise(stopped.s).junctions, a.junctions);
+}
+
+// PSB Vase 361 (five loops: its handles) has two junctions less than a radius apart on a loop.
+// A link on a cycle is not merged (the loop keeps the shape its handle gave it): the skeleton
+// is the one made without merging.
+TEST(Skeleton, PsbJunctionsOnALoopAreNotMerged) {
+    const std::string psb = std::string(SEGTRANSFER_SOURCE_DIR) + "/build/psb";
+    if (!std::filesystem::exists(psb + "/off/361.off"))
+        GTEST_SKIP() << "benchmark not unpacked in " << psb << " (see ../shared/psb/README.md)";
+    Report report;
+    const Mesh m = intake_polygons(read_mesh_file(psb + "/off/361.off"), IntakeOptions{}, report);
+    SkeletonOptions off;
+    off.junction_merge = 0.0;
+    const Result apart = run(m, off);
+    const Result merged = run(m);
+    EXPECT_EQ(merged.report.counter("skeleton.junctions_merged"), 0.0);
+    const test::SkeletonSummary a = test::summarise(apart.s), b = test::summarise(merged.s);
+    EXPECT_EQ(a.loops, 5);
+    EXPECT_EQ(b.loops, a.loops);
+    EXPECT_EQ(b.junctions, a.junctions);
+    EXPECT_EQ(merged.s.links.size(), apart.s.links.size());
+}
+
 TEST(Skeleton, JsonRoundTripAndBadInput) {
     const Mesh m = test::capsule(0.5, 2.0, 24);
     const Result r = run(m);
@@ -108,6 +176,12 @@ TEST(Skeleton, JsonRoundTripAndBadInput) {
     SurfaceFunctions other = r.f;
     other.msp.pop_back();
     EXPECT_THROW(extract_skeleton(m, other, SkeletonOptions{}, Progress(), report), InputError);
+    SkeletonOptions negative;
+    negative.junction_merge = -1.0;
+    EXPECT_THROW(extract_skeleton(m, r.f, negative, Progress(), report), InputError);
+    negative = SkeletonOptions{};
+    negative.junction_merge_rounds = -1;
+    EXPECT_THROW(extract_skeleton(m, r.f, negative, Progress(), report), InputError);
 }
 
 TEST(Skeleton, SeveralPiecesGiveOneSkeletonPieceEach) {

@@ -295,6 +295,65 @@ int prune_branches(Work& w, double protrusion, int rounds, bool& unfinished) {
     return removed;
 }
 
+// True when chain `ch` lies on a cycle of the graph: its ends stay connected without it.
+bool chain_on_cycle(const Work& w, const std::vector<int>& ch) {
+    std::vector<char> seen(w.size(), 0);
+    for (int x : ch) seen[x] = 1;  // the chain itself is not walked
+    std::vector<int> stack{ch.front()};
+    while (!stack.empty()) {
+        const int a = stack.back();
+        stack.pop_back();
+        for (int b : w.g.adjacent[a]) {
+            if (b == ch.back() && !(a == ch.front() && ch.size() == 2)) return true;
+            if (!seen[b]) seen[b] = 1, stack.push_back(b);
+        }
+    }
+    return false;
+}
+
+// Of `chains`, the one joining two distinct junctions that is shortest relative to the larger of
+// their radii, if that ratio is below `factor` and the chain is on no cycle (a loop's shape is
+// kept as the mesh's handle made it); -1 when there is none.
+int closest_junction_chain(const Work& w, const std::vector<std::vector<int>>& chains, double factor) {
+    double best = factor;
+    int best_chain = -1;
+    for (int c = 0; c < static_cast<int>(chains.size()); ++c) {
+        const auto& ch = chains[c];
+        const int a = ch.front(), b = ch.back();
+        if (ch.size() < 2 || a == b || w.degree(a) < 3 || w.degree(b) < 3) continue;
+        const double r = std::max(w.radius(a), w.radius(b));
+        if (r <= 0.0) continue;
+        double length = 0.0;
+        for (size_t i = 1; i < ch.size(); ++i) length += (w.g.position[ch[i]] - w.g.position[ch[i - 1]]).norm();
+        if (length / r < best && !chain_on_cycle(w, ch)) best = length / r, best_chain = c;
+    }
+    return best_chain;
+}
+
+// Merges two junctions joined by a chain shorter than `factor` x the larger of their radii into
+// one node (with the chain's inner nodes), re-centred on all their vertices: the two stand for
+// one branching point that the contraction split (the ears of a head leaving it a little apart,
+// a hip). The shortest such chain (relative to the radius) goes first; at most `rounds` merges.
+// Returns the number of merges; `unfinished` is set when the bound stopped it.
+int merge_close_junctions(Work& w, double factor, int rounds, bool& unfinished) {
+    unfinished = false;
+    int merged = 0;
+    for (;;) {
+        const auto chains = build_chains(w);
+        const int c = closest_junction_chain(w, chains, factor);
+        if (c < 0) return merged;
+        if (merged == rounds) {
+            unfinished = true;
+            return merged;
+        }
+        const auto& ch = chains[c];
+        for (size_t i = 1; i < ch.size(); ++i)
+            if (w.alive[ch[i]] && ch[i] != ch.front()) w.merge_into(ch[i], ch.front());
+        w.recentre(ch.front());
+        ++merged;
+    }
+}
+
 // Prominent extremities of the surface: vertices whose AGD is the largest within geodesic
 // distance `radius` (edge paths). Strict ring maxima are the candidates.
 std::vector<int> agd_extremities(const Mesh& mesh, const SurfaceFunctions& f, double radius) {
@@ -623,6 +682,16 @@ Skeleton extract_in_order(const Mesh& mesh, const SurfaceFunctions& f, const Ske
                         "pruning stopped after " + std::to_string(options.prune_rounds) +
                             " rounds with short branches left",
                         "skeleton");
+        if (options.junction_merge > 0.0) {
+            bool bound = false;
+            const int merged = merge_close_junctions(w, options.junction_merge, options.junction_merge_rounds, bound);
+            report.set_counter("skeleton.junctions_merged", merged);
+            if (bound)
+                report.warn("skeleton_merge_bound",
+                            "merging close junctions stopped after " +
+                                std::to_string(options.junction_merge_rounds) + " merges with close junctions left",
+                            "skeleton");
+        }
         if (options.extremity_reach > 0.0) {
             const int added = complete_extremities(w, mesh, f, options.extremity_reach);
             report.set_counter("skeleton.extremity_terminals_added", added);
@@ -657,8 +726,9 @@ void check_skeleton_options(const Mesh& mesh, const SkeletonOptions& options) {
     if (mesh.vertex_count() == 0 || mesh.triangle_count() == 0)
         throw InputError("skeleton: the mesh has no triangles");
     if (!(options.node_spacing > 0.0)) throw InputError("option 'skeleton.node_spacing' must be positive");
+    if (!(options.junction_merge >= 0.0)) throw InputError("option 'skeleton.junction_merge' must not be negative");
     if (options.prune_rounds < 0 || options.link_smoothing_iterations < 0 ||
-        options.shrink_smoothing_iterations < 0)
+        options.shrink_smoothing_iterations < 0 || options.junction_merge_rounds < 0)
         throw InputError("skeleton: iteration counts must not be negative");
 }
 

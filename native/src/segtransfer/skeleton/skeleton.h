@@ -22,6 +22,8 @@ struct SkeletonOptions {
     double prune_protrusion = 1.0;       //!< a terminal branch reaching less than this x its radius beyond its junction's radius is surface detail and is removed
     int prune_rounds = 8;                //!< most pruning passes (each removes at most one branch per junction)
     int link_smoothing_iterations = 4;   //!< Laplacian passes (weight 1/2) over the inner nodes of each link
+    double junction_merge = 1.0;         //!< two junctions joined by a link shorter than this x the larger of their radii become one; 0 = off
+    int junction_merge_rounds = 64;      //!< most junction merges
     double extremity_reach = 1.2;        //!< an AGD extremity farther than this x the radius of its (non-terminal) node gets a terminal of its own; 0 = off
     double loop_min_perimeter = 3.0;     //!< a loop shorter than this x 2 pi x its mean radius is contraction noise and is cut
     int hand_over = 3;                   //!< after resampling, a junction may hand its vertices to this many nodes of each of its chains (the nearest by shrunk point); 0 = every inner node of the chain
@@ -31,7 +33,8 @@ struct SkeletonOptions {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonOptions, shrink_smoothing_iterations, shape_weight,
                                                 sampling_weight, node_spacing, prune_protrusion,
                                                 prune_rounds, link_smoothing_iterations,
-                                                extremity_reach, loop_min_perimeter, hand_over,
+                                                extremity_reach, junction_merge, junction_merge_rounds,
+                                                loop_min_perimeter, hand_over,
                                                 terminals_hand_over, spread_ownership)
 
 //! A skeleton node: a point inside the solid with the mesh vertices it stands for.
