@@ -22,7 +22,7 @@ struct SkeletonOptions {
     double prune_protrusion = 1.0;       //!< a terminal branch reaching less than this x its radius beyond its junction's radius is surface detail and is removed
     int prune_rounds = 8;                //!< most pruning passes (each removes at most one branch per junction)
     int link_smoothing_iterations = 4;   //!< Laplacian passes (weight 1/2) over the inner nodes of each link
-    double junction_merge = 1.0;         //!< two junctions joined by a link shorter than this x the larger of their radii become one; 0 = off
+    double junction_merge = 1.0;         //!< two junctions joined by a link shorter than this x the larger of their radii, on no cycle, become one; 0 = off
     int junction_merge_rounds = 64;      //!< most junction merges
     double extremity_reach = 1.2;        //!< an AGD extremity farther than this x the radius of its (non-terminal) node gets a terminal of its own; 0 = off
     double loop_min_perimeter = 3.0;     //!< a loop shorter than this x 2 pi x its mean radius is contraction noise and is cut
