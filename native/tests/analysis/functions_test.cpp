@@ -151,21 +151,38 @@ TEST(Analysis, RenumberingTheMeshChangesNoValue) {
     ASSERT_GT(m.vertex_count(), 8000);
     const test::Renumbered r = test::renumbered(m, 1003);
     ASSERT_EQ(r.mesh.vertex_count(), m.vertex_count());
-    Report report;
-    AnalysisOptions o;
-    o.canonical_order = true;
-    const SurfaceFunctions a = analyse_surface(m, o, Progress(), report);
-    const SurfaceFunctions b = analyse_surface(r.mesh, o, Progress(), report);
-    EXPECT_TRUE(a.canonical && b.canonical);
-    int differ = 0;
-    for (int v = 0; v < r.mesh.vertex_count(); ++v) {
-        const int o = r.original[v];
-        ASSERT_GE(o, 0);
-        differ += a.msp[o] != b.msp[v] || a.msp_inscribed[o] != b.msp_inscribed[v] ||
-                  a.msp_gradient[o] != b.msp_gradient[v] || a.agd_raw[o] != b.agd_raw[v] ||
-                  a.feature[o] != b.feature[v] || a.normals[o] != b.normals[v];
+    std::vector<double> msp_by_start;
+    for (const int start : {0, 1, 2}) {
+        Report report;
+        AnalysisOptions o;
+        o.canonical_order = true;
+        o.canonical_start = start;
+        const SurfaceFunctions a = analyse_surface(m, o, Progress(), report);
+        const SurfaceFunctions b = analyse_surface(r.mesh, o, Progress(), report);
+        EXPECT_TRUE(a.canonical && b.canonical);
+        EXPECT_EQ(a.canonical_start, start);
+        int differ = 0;
+        for (int v = 0; v < r.mesh.vertex_count(); ++v) {
+            const int o = r.original[v];
+            ASSERT_GE(o, 0);
+            differ += a.msp[o] != b.msp[v] || a.msp_inscribed[o] != b.msp_inscribed[v] ||
+                      a.msp_gradient[o] != b.msp_gradient[v] || a.agd_raw[o] != b.agd_raw[v] ||
+                      a.feature[o] != b.feature[v] || a.normals[o] != b.normals[v];
+        }
+        EXPECT_EQ(differ, 0) << "start " << start;  // bit for bit
+        msp_by_start.insert(msp_by_start.end(), a.msp.begin(), a.msp.end());
     }
-    EXPECT_EQ(differ, 0);  // bit for bit
+    // The starts are other samplings (other traced vertices): other MSP values.
+    const auto third = static_cast<std::ptrdiff_t>(msp_by_start.size() / 3);
+    EXPECT_FALSE(std::equal(msp_by_start.begin(), msp_by_start.begin() + third,
+                            msp_by_start.begin() + third));
+    EXPECT_FALSE(std::equal(msp_by_start.begin(), msp_by_start.begin() + third,
+                            msp_by_start.begin() + 2 * third));
+    AnalysisOptions bad;
+    bad.canonical_order = true;
+    bad.canonical_start = 3;
+    Report report;
+    EXPECT_THROW(analyse_surface(m, bad, Progress(), report), InputError);
 }
 
 TEST(Analysis, AnEarlierAnalysisGivesTheSameValuesAtAnotherSpacing) {
@@ -221,4 +238,36 @@ TEST(CanonicalOrder, RenumberedMeshesGetTheSameNumbering) {
     std::vector<int> ids(m.vertex_count());
     for (int v = 0; v < m.vertex_count(); ++v) ids[v] = v;
     EXPECT_EQ(to_mesh_order(to_canonical_order(ids, om), om), ids);
+}
+
+TEST(CanonicalOrder, TheOtherStartsAreIndependentOfTheFileToo) {
+    // Start 1 numbers from the vertex farthest by edge paths from start 0's first vertex: on a
+    // capsule along z, start 0 begins at one cap's pole, start 1 at the other's.
+    const Mesh m = test::capsule(0.5, 3.0, 16);
+    const test::Renumbered r = test::renumbered(m, 6);
+    const CanonicalOrder o0 = canonical_order(m, 0), o1 = canonical_order(m, 1);
+    const Vec3 first0 = m.positions[o0.vertex.front()], first1 = m.positions[o1.vertex.front()];
+    EXPECT_GT(std::abs(first0.z() - first1.z()), 3.5);  // the two poles, 4 apart
+    EXPECT_NEAR(first0.z() + first1.z(), 0.0, 1e-9);
+    EXPECT_NE(o0.vertex, o1.vertex);
+    const CanonicalOrder r1 = canonical_order(r.mesh, 1);
+    const Mesh a = renumber_mesh(m, o1), b = renumber_mesh(r.mesh, r1);
+    EXPECT_EQ(a.positions, b.positions);
+    EXPECT_EQ(a.triangles, b.triangles);
+    // Start 2: start 0's vertices shuffled, the same for the renumbered mesh; neighbours in it
+    // are no longer neighbours on the surface (a random numbering's mean step).
+    const CanonicalOrder o2 = canonical_order(m, 2), r2 = canonical_order(r.mesh, 2);
+    EXPECT_EQ(renumber_mesh(m, o2).positions, renumber_mesh(r.mesh, r2).positions);
+    EXPECT_EQ(renumber_mesh(m, o2).triangles, renumber_mesh(r.mesh, r2).triangles);
+    std::vector<int> sorted2 = o2.vertex, sorted0 = o0.vertex;
+    std::sort(sorted2.begin(), sorted2.end());
+    std::sort(sorted0.begin(), sorted0.end());
+    EXPECT_EQ(sorted2, sorted0);  // a permutation
+    auto mean_step = [&](const CanonicalOrder& o) {
+        double s = 0.0;
+        for (size_t i = 1; i < o.vertex.size(); ++i)
+            s += (m.positions[o.vertex[i]] - m.positions[o.vertex[i - 1]]).norm();
+        return s / static_cast<double>(o.vertex.size() - 1);
+    };
+    EXPECT_GT(mean_step(o2), 3.0 * mean_step(o0));  // 2.66 against 0.58
 }

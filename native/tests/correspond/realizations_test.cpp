@@ -91,6 +91,16 @@ TEST(Realizations, DrawOptionsFlipTheNumberingAndWidenTheSpacing) {
     EXPECT_EQ(draw_analysis_options(base, 2).canonical_order, base.canonical_order);
     EXPECT_EQ(draw_analysis_options(base, 3).msp_skip_hops_offset, 1);
     EXPECT_EQ(draw_analysis_options(base, 5).msp_skip_hops_offset, 2);
+    // geometric_draws: both numberings canonical (start 0, then the shuffled start 2); never
+    // the file's order.
+    AnalysisOptions geometric;
+    geometric.geometric_draws = true;
+    for (int k = 0; k < 6; ++k) {
+        const AnalysisOptions o = draw_analysis_options(geometric, k);
+        EXPECT_TRUE(o.canonical_order) << k;
+        EXPECT_EQ(o.canonical_start, k % 2 == 0 ? 0 : 2) << k;
+        EXPECT_EQ(o.msp_skip_hops_offset, k / 2) << k;
+    }
 }
 
 TEST(Realizations, TheRealizationTheOthersAgreeWithMostIsKept) {

@@ -1,3 +1,4 @@
+#include "analysis/renumbered.h"
 #include "fixtures/shapes.h"
 #include "segtransfer/core/errors.h"
 #include "segtransfer/eval/metrics.h"
@@ -11,8 +12,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 
 using namespace segtransfer;
@@ -1158,4 +1161,50 @@ TEST(BorderSnap, OnlyBordersTheSourceKeepsUnderSnappingAreSnappedOnTheTargets) {
                    [](TransferOptions& o, double v) { o.border_snap.source_tolerance = v; });
     expect_refused(pair, {0.0, -1.0}, "border_snap.band",
                    [](TransferOptions& o, double v) { o.border_snap.band = v; });
+}
+
+// With analysis.geometric_draws every realization's analysis runs on a numbering that follows
+// the geometry (canonical starts 0 and 2), so the skeleton method gives a renumbered target the
+// same parts: the correspondence is the same pair for pair, and only the transfer's later stages
+// (snakes, cut, snapping), which work in the target's own order, may move a border by a
+// triangle. In the file's order (the default) the odd draws follow the numbering.
+TEST(SkeletonSecondOpinion, GeometricDrawsGiveARenumberedTargetTheSameParts) {
+    const PosedPair pair = posed_pair();
+    const test::Renumbered r = test::renumbered(pair.posed, 1031);
+    // Triangle of the renumbered mesh -> triangle of the posed one, by their vertices.
+    std::map<std::array<int, 3>, int> by_corners;
+    for (int t = 0; t < pair.posed.triangle_count(); ++t) {
+        std::array<int, 3> k = pair.posed.triangles[t];
+        std::sort(k.begin(), k.end());
+        by_corners[k] = t;
+    }
+    std::vector<int> original_triangle(r.mesh.triangle_count(), -1);
+    for (int t = 0; t < r.mesh.triangle_count(); ++t) {
+        std::array<int, 3> k;
+        for (int c = 0; c < 3; ++c) k[c] = r.original[r.mesh.triangles[t][c]];
+        std::sort(k.begin(), k.end());
+        const auto it = by_corners.find(k);
+        ASSERT_NE(it, by_corners.end());
+        original_triangle[t] = it->second;
+    }
+    auto agreement = [&](bool geometric) {  // area share of the same part
+        TransferOptions o;
+        o.method = "skeleton";
+        o.analysis.geometric_draws = geometric;
+        Report report;
+        auto results = transfer_labels(pair.source, pair.source_shape.labels,
+                                       {&pair.posed, &r.mesh}, o, Progress(), report);
+        EXPECT_TRUE(results[0].ok && results[1].ok);
+        const std::vector<int> a = triangle_labels_from_polygons(pair.posed, results[0].labels);
+        const std::vector<int> b = triangle_labels_from_polygons(r.mesh, results[1].labels);
+        double same = 0.0, total = 0.0;
+        for (int t = 0; t < r.mesh.triangle_count(); ++t) {
+            const double area = triangle_area(r.mesh, t);
+            same += area * (b[t] == a[original_triangle[t]]);
+            total += area;
+        }
+        return same / total;
+    };
+    // Measured: 1.0 with the option, 0.967 in the file's order (not asserted: that one is luck).
+    EXPECT_GE(agreement(true), 0.99);
 }

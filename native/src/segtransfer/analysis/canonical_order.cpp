@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numeric>
+#include <random>
 #include <utility>
 
 namespace segtransfer {
@@ -30,7 +32,7 @@ std::array<int, 3> canonical_corners(const Mesh& mesh, int t, const std::vector<
 
 }  // namespace
 
-CanonicalOrder canonical_order(const Mesh& mesh) {
+CanonicalOrder canonical_order(const Mesh& mesh, int start_kind) {
     CanonicalOrder order;
     const int nv = mesh.vertex_count();
     const int nt = mesh.triangle_count();
@@ -65,8 +67,27 @@ CanonicalOrder canonical_order(const Mesh& mesh) {
     for (int s : start)
         if (s >= 0) dijkstra(topo, len, s, dist, heap, [](int, double) {});
     std::vector<long long> step(nv);
-    for (int v = 0; v < nv; ++v)
-        step[v] = std::isfinite(dist[v]) ? std::llround(dist[v] / grid) : std::numeric_limits<long long>::max();
+    auto to_steps = [&] {
+        for (int v = 0; v < nv; ++v)
+            step[v] = std::isfinite(dist[v]) ? std::llround(dist[v] / grid)
+                                             : std::numeric_limits<long long>::max();
+    };
+    to_steps();
+    if (start_kind == 1) {
+        // The other end: the vertex of each piece farthest by edge paths from the first start
+        // (compared on the same grid, ties by position), and the distances from it.
+        std::vector<long long> farthest(topo.component_count, -1);
+        for (int v = 0; v < nv; ++v) {
+            const int c = topo.vertex_component[v];
+            if (step[v] > farthest[c] ||
+                (step[v] == farthest[c] && position_less(mesh.positions[v], mesh.positions[start[c]])))
+                farthest[c] = step[v], start[c] = v;
+        }
+        std::fill(dist.begin(), dist.end(), std::numeric_limits<double>::infinity());
+        for (int s : start)
+            if (s >= 0) dijkstra(topo, len, s, dist, heap, [](int, double) {});
+        to_steps();
+    }
     order.vertex.resize(nv);
     std::iota(order.vertex.begin(), order.vertex.end(), 0);
     // Coincident vertices at the same distance keep their relative order.
@@ -74,6 +95,20 @@ CanonicalOrder canonical_order(const Mesh& mesh) {
         if (step[a] != step[b]) return step[a] < step[b];
         return position_less(mesh.positions[a], mesh.positions[b]);
     });
+    if (start_kind == 2) {
+        // Start 0's order shuffled by a fixed permutation of the ranks (Fisher-Yates on
+        // mt19937_64 with an exact bounded draw, the same on every platform): as little tied
+        // to the file as the canonical order, as unstructured as a random renumbering.
+        std::mt19937_64 rng(0x5e67a2f5ULL);
+        for (int i = nv - 1; i > 0; --i) {
+            const auto bound = static_cast<std::uint64_t>(i) + 1;
+            const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
+                                        std::numeric_limits<std::uint64_t>::max() % bound;
+            std::uint64_t x = rng();
+            while (x >= limit) x = rng();
+            std::swap(order.vertex[i], order.vertex[static_cast<int>(x % bound)]);
+        }
+    }
     order.vertex_rank.resize(nv);
     for (int i = 0; i < nv; ++i) order.vertex_rank[order.vertex[i]] = i;
 

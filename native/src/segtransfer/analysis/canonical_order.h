@@ -9,10 +9,13 @@
 
 namespace segtransfer {
 
-//! Vertices sorted by their edge-path distance from an extremity of their piece (the vertex
-//! farthest from the area-weighted centroid), then by position (z, x, y; coincident vertices
-//! keep their relative order); triangles by their corners' new indices after rotating each
-//! triangle to start at its smallest (the orientation is kept).
+//! Vertices sorted by their edge-path distance from an extremity of their piece, then by
+//! position (z, x, y; coincident vertices keep their relative order); triangles by their
+//! corners' new indices after rotating each triangle to start at its smallest (the orientation
+//! is kept). The extremity (`start`): 0, the vertex farthest from the area-weighted centroid;
+//! 1, the vertex farthest by edge paths from that one (the other end of the piece). Start 2 is
+//! start 0's vertex order under a fixed pseudo-random permutation: as independent of the file,
+//! with no spatial structure (a random renumbering that every copy of the mesh gets alike).
 struct CanonicalOrder {
     std::vector<int> vertex;       //!< canonical index -> mesh vertex
     std::vector<int> vertex_rank;  //!< mesh vertex -> canonical index
@@ -20,8 +23,8 @@ struct CanonicalOrder {
     bool identity = true;          //!< the mesh is numbered canonically already
 };
 
-//! The canonical numbering of `mesh`.
-CanonicalOrder canonical_order(const Mesh& mesh);
+//! The canonical numbering of `mesh` from extremity `start` (0, 1 or 2, above).
+CanonicalOrder canonical_order(const Mesh& mesh, int start = 0);
 
 //! `mesh` renumbered by `order` (positions, triangles with rotated corners, triangle_polygon).
 Mesh renumber_mesh(const Mesh& mesh, const CanonicalOrder& order);

@@ -133,7 +133,9 @@ SurfaceFunctions reanalyse_msp(const Mesh& mesh, const AnalysisOptions& options,
                                const Progress& progress, Report& report,
                                const SurfaceFunctions& earlier, const AfterMsp& after_msp) {
     const int n = mesh.vertex_count();
-    if (earlier.canonical != options.canonical_order || static_cast<int>(earlier.agd.size()) != n ||
+    if (earlier.canonical != options.canonical_order ||
+        (options.canonical_order && earlier.canonical_start != options.canonical_start) ||
+        static_cast<int>(earlier.agd.size()) != n ||
         static_cast<int>(earlier.topology.vertex_normals.size()) != n)
         throw std::logic_error("analyse_surface: the earlier analysis is of another mesh or numbering");
     SurfaceFunctions out = earlier;
@@ -171,12 +173,16 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
                          std::to_string(options.slice_directions));
     if (!(options.gradient_radius > 0.0))
         throw InputError("option 'analysis.gradient_radius' must be positive");
+    if (options.canonical_start < 0 || options.canonical_start > 2)
+        throw InputError("option 'analysis.canonical_start' must be 0, 1 or 2, got " +
+                         std::to_string(options.canonical_start));
     if (earlier) return reanalyse_msp(mesh, options, progress, report, *earlier, after_msp);
     // With canonical_order the functions are computed on the mesh in its canonical numbering
     // (identity when it is numbered so already) and put back in the mesh's order: the sampling
     // choices (traced MSP vertices, AGD sources, slice frames) and every floating-point sum then
     // follow the geometry, not the file's vertex and triangle order. Else in the mesh's own.
-    CanonicalOrder order = options.canonical_order ? canonical_order(mesh) : CanonicalOrder{};
+    CanonicalOrder order =
+        options.canonical_order ? canonical_order(mesh, options.canonical_start) : CanonicalOrder{};
     SurfaceFunctions out;
     if (order.identity) {
         out = analyse_in_order(mesh, options, progress, report, after_msp);
@@ -190,6 +196,7 @@ SurfaceFunctions analyse_surface(const Mesh& mesh, const AnalysisOptions& option
         out.working = std::move(working);
     }
     out.canonical = options.canonical_order;
+    out.canonical_start = options.canonical_order ? options.canonical_start : 0;
     return out;
 }
 
@@ -201,6 +208,7 @@ SurfaceFunctions renumber_functions(const SurfaceFunctions& f, const CanonicalOr
     };
     SurfaceFunctions out;
     out.canonical = f.canonical;
+    out.canonical_start = f.canonical_start;
     out.msp = permute(f.msp);
     out.msp_depth = permute(f.msp_depth);
     out.msp_inscribed = permute(f.msp_inscribed);

@@ -27,11 +27,13 @@ struct AnalysisOptions {
     int msp_skip_hops_offset = 0;  //!< added to the hops msp_skip_hops gives (by size or as set; the sum at least 0): the second opinion's later draws (skeleton_transfer.draws) trace more widely spaced vertices, a cheaper and different sample of the same surface
     bool msp_guided = false;       //!< with msp_skip_hops > 0, the vertices between the fully traced ones are traced too, over only the minimum slice planes of their ring neighbours already done (about 2 planes instead of slice_directions; all of them where none closes), instead of taking their traced neighbours' mean: closer to tracing every vertex, at about twice the MSP time of the mean (docs/stages/analysis.md)
     bool canonical_order = false;  //!< analyse (and extract the skeleton) on the mesh numbered from an extremity along the surface (canonical_order.h): the result no longer depends on the vertex and face order of the file
+    int canonical_start = 0;       //!< with canonical_order, the numbering: 0 = from the vertex farthest from the centroid, 1 = from the vertex farthest by edge paths from that one, 2 = 0's order under a fixed pseudo-random permutation (canonical_order.h)
+    bool geometric_draws = false;  //!< the analyses of the realizations (correspondence draws) in two numberings that follow the geometry (canonical_start 0 for even draws, 2 for odd ones) instead of canonical start 0 and the file's order: the whole skeleton chain no longer depends on how the file numbers the mesh (docs/stages/skeleton.md, "Vertex and face order")
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnalysisOptions, slice_directions, gradient_radius,
                                                 agd_samples, msp_skip_hops, msp_skip_hops_offset,
                                                 msp_guided,
-                                                canonical_order)
+                                                canonical_order, canonical_start, geometric_draws)
 
 //! The mesh in the canonical numbering a canonical analysis worked in (when that is not the
 //! mesh's own), with its topology: kept with the functions so that the skeleton extraction and
@@ -56,6 +58,7 @@ struct SurfaceFunctions {
     std::vector<double> vertex_areas;  //!< a third of the area of the vertex's triangles
     MeshTopology topology;             //!< adjacency of the mesh (in its own numbering)
     bool canonical = false;            //!< computed on the canonical numbering (AnalysisOptions::canonical_order); extract_skeleton then uses it too
+    int canonical_start = 0;           //!< with `canonical`, its start (AnalysisOptions::canonical_start)
     std::shared_ptr<const CanonicalWorking> working;  //!< with `canonical`, that numbering, unless it is the mesh's own (null)
 
     //! Radius of the circle whose perimeter is the MSP of v.

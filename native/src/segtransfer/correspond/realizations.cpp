@@ -32,7 +32,12 @@ std::vector<RealizationPairing> realization_pairings(int draws, bool cross) {
 
 AnalysisOptions draw_analysis_options(const AnalysisOptions& base, int k) {
     AnalysisOptions analysis = base;
-    if (k % 2 == 1) analysis.canonical_order = !analysis.canonical_order;
+    if (base.geometric_draws) {
+        analysis.canonical_order = true;
+        analysis.canonical_start = k % 2 == 0 ? 0 : 2;  // the far end (1) draws worse
+    } else if (k % 2 == 1) {
+        analysis.canonical_order = !analysis.canonical_order;
+    }
     analysis.msp_skip_hops_offset += k / 2;
     return analysis;
 }

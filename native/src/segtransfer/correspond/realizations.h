@@ -26,9 +26,10 @@ struct RealizationPairing {
 //! "second source, first target". Throws InputError unless 1 <= draws <= 6.
 std::vector<RealizationPairing> realization_pairings(int draws, bool cross);
 
-//! The analysis options of draw k: the other vertex numbering (canonical_order flipped) when k
-//! is odd, the MSP traced k / 2 hops more widely spaced; so draw k differs from draw k % 2 in
-//! the MSP spacing only (what for_each_draw and analyse_draws rely on).
+//! The analysis options of draw k: the other vertex numbering (canonical_order flipped; with
+//! geometric_draws canonical start 2, even draws start 0) when k is odd, the MSP traced
+//! k / 2 hops more widely spaced; so draw k differs from draw k % 2 in the MSP spacing only
+//! (what for_each_draw and analyse_draws rely on).
 AnalysisOptions draw_analysis_options(const AnalysisOptions& base, int k);
 
 //! Runs analyse(k) for the draws 0..draws-1: the first draw of each numbering (0 and 1) at
