@@ -145,7 +145,8 @@ def test_default_preset_equals_the_built_in_defaults():
     assert shipped == segtransfer.default_options()
     for name in segtransfer.preset_names():
         segtransfer.resolve_options(segtransfer.load_preset(name))  # every preset is valid
-    assert {"default", "humanoid", "quadruped", "thorough", "tool"} <= set(segtransfer.preset_names())
+    assert {"default", "humanoid", "quadruped", "reproducible", "thorough", "tool"} <= set(
+        segtransfer.preset_names())
     tool = segtransfer.resolve_options(segtransfer.load_preset("tool"))
     assert tool["skeleton_transfer"]["repair_pieces"] is True
     assert tool["skeleton_transfer"]["draws"] == 4
@@ -153,6 +154,9 @@ def test_default_preset_equals_the_built_in_defaults():
     assert thorough["skeleton_transfer"]["draws"] == 6
     assert segtransfer.default_options()["skeleton_transfer"]["draws"] == 4
     assert thorough["skeleton_transfer"]["repair_pieces"] is False
+    reproducible = segtransfer.resolve_options(segtransfer.load_preset("reproducible"))
+    assert reproducible["analysis"]["geometric_draws"] is True
+    assert segtransfer.default_options()["analysis"]["geometric_draws"] is False
 
 
 def test_label_values_go_up_to_int32_max_like_the_seg_reader(blob_mesh):
