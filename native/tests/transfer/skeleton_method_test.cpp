@@ -203,14 +203,39 @@ TEST(AnchoredLabels, AWrongCorrespondenceLeavesALargeResidual) {
     EXPECT_GT(r_wrong, 2.0 * r_right) << "right " << r_right << " wrong " << r_wrong;
 }
 
+TEST(AnchoredLabels, NearlyCollinearFitsWidenOnlyWhenAsked) {
+    // The figure's limbs are straight: a fit of 2 hops on a limb has its nodes on a line.
+    const Side s = prepare(figure(6000));
+    const Side t = prepare(figure(6000, 3, 0.5));
+    for (const double spread : {0.0, 0.5}) {
+        SkeletonTransferOptions o;
+        o.anchored_labels = true;
+        o.anchored.fit_hops = 2;
+        o.anchored.min_fit_spread = spread;
+        Report self, posed;
+        EXPECT_GE(accuracy(s, transfer(s, s, o, self)), 0.99) << spread;
+        const double a = accuracy(t, transfer(s, t, o, posed));
+        EXPECT_GE(a, 0.8) << spread;
+        if (spread > 0.0) {
+            EXPECT_GT(self.counter("anchored.widened_fits"), 0) << spread;
+            EXPECT_GT(posed.counter("anchored.widened_fits"), 0) << spread;
+        } else {
+            EXPECT_EQ(self.counter("anchored.widened_fits"), 0);
+            EXPECT_EQ(posed.counter("anchored.widened_fits"), 0);
+        }
+    }
+}
+
 TEST(AnchoredLabels, BadOptionsAreInputErrors) {
     const Side s = prepare(figure(2000));
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 5; ++k) {
         SkeletonTransferOptions o;
         o.anchored_labels = true;
         if (k == 0) o.anchored.search_hops = -1;
         if (k == 1) o.anchored.prior_weight = -1.0;
         if (k == 2) o.anchored.max_scale = 0.5;
+        if (k == 3) o.anchored.min_fit_spread = 1.5;
+        if (k == 4) o.anchored.min_fit_spread = -0.1;
         Report report;
         EXPECT_THROW(transfer(s, s, o, report), InputError) << k;
     }

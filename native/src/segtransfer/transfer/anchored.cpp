@@ -5,6 +5,7 @@
 #include "segtransfer/core/rotation.h"
 #include "segtransfer/mesh/intake.h"
 
+#include <Eigen/Eigenvalues>
 #include <nanoflann.hpp>
 
 #include <algorithm>
@@ -102,6 +103,23 @@ Eigen::Matrix3d fit_pairs(const Skeleton& ss, const Skeleton& ts,
     return nearest_proper_rotation(h + prior_weight * spread * prior);
 }
 
+// The fit nodes' second principal spread / their first (the square roots of the two largest
+// eigenvalues of their target positions' scatter); 0 when they are fewer than two or coincide.
+double second_spread_ratio(const Skeleton& ts, const std::vector<std::array<int, 2>>& pairs) {
+    if (pairs.size() < 2) return 0.0;
+    Vec3 mean = Vec3::Zero();
+    for (const auto& pair : pairs) mean += ts.nodes[pair[1]].position;
+    mean /= static_cast<double>(pairs.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (const auto& pair : pairs) {
+        const Vec3 d = ts.nodes[pair[1]].position - mean;
+        scatter += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(scatter, Eigen::EigenvaluesOnly);
+    const Vec3 values = eigen.eigenvalues().cwiseMax(0.0);  // ascending
+    return values[2] > 0.0 ? std::sqrt(values[1] / values[2]) : 0.0;
+}
+
 // RMS distance of the surface (vertex areas as weights) to its area centroid.
 double rms_radius(const Mesh& mesh, const MeshTopology& topo) {
     Vec3 centroid = Vec3::Zero();
@@ -120,21 +138,34 @@ double rms_radius(const Mesh& mesh, const MeshTopology& topo) {
 
 // The motion of every matched target node (`all`: its (source, target) node pairs), and per
 // target node the matched node whose motion it follows (itself, the nearest matched node by
-// skeleton edges, or -1 in a component with none).
+// skeleton edges, or -1 in a component with none). Returns how many fits were widened
+// (`min_fit_spread`).
 template <class MatchOf>
-void node_motions(const Skeleton& ss, const Skeleton& ts, const std::vector<std::array<int, 2>>& all,
-                  const MatchOf& match_of, const AnchoredOptions& o, std::vector<int>& mark,
-                  int& stamp, std::vector<LocalMotion>& motion, std::vector<int>& anchor) {
+int node_motions(const Skeleton& ss, const Skeleton& ts, const std::vector<std::array<int, 2>>& all,
+                 const MatchOf& match_of, const AnchoredOptions& o, std::vector<int>& mark,
+                 int& stamp, std::vector<LocalMotion>& motion, std::vector<int>& anchor) {
     const Eigen::Matrix3d global =
         all.size() >= 3 ? fit_pairs(ss, ts, all, Eigen::Matrix3d::Identity(), 0.0)
                         : Eigen::Matrix3d::Identity();
     motion.assign(ts.node_count(), LocalMotion{});
     anchor.assign(ts.node_count(), -1);
     std::deque<int> queue;
+    int widened = 0;
     for (const auto& [s, j] : all) {
         std::vector<std::array<int, 2>> near;
-        for (int k : nodes_within(ts, j, o.fit_hops, mark, stamp++))
-            if (match_of(k) >= 0) near.push_back({match_of(k), k});
+        for (int hops = o.fit_hops;; hops *= 2) {
+            near.clear();
+            const std::vector<int> within = nodes_within(ts, j, hops, mark, stamp++);
+            for (int k : within)
+                if (match_of(k) >= 0) near.push_back({match_of(k), k});
+            // Widen while the fit's nodes lie nearly on a line (their twist is free) and a
+            // wider neighbourhood could hold more nodes.
+            if (!(o.min_fit_spread > 0.0) || hops <= 0 || hops >= ts.node_count() ||
+                static_cast<int>(within.size()) >= ts.node_count() ||
+                second_spread_ratio(ts, near) >= o.min_fit_spread)
+                break;
+            if (hops == o.fit_hops) ++widened;
+        }
         LocalMotion& m = motion[j];
         m.origin = ts.nodes[j].position;
         m.anchor = ss.nodes[s].position;
@@ -155,6 +186,7 @@ void node_motions(const Skeleton& ss, const Skeleton& ts, const std::vector<std:
                 queue.push_back(m);
             }
     }
+    return widened;
 }
 
 }  // namespace
@@ -167,6 +199,8 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
         throw InputError("anchored.fit_hops and anchored.search_hops must be >= 0");
     if (!(o.prior_weight >= 0.0)) throw InputError("anchored.prior_weight must be >= 0");
     if (!(o.max_scale >= 1.0)) throw InputError("anchored.max_scale must be >= 1");
+    if (!(o.min_fit_spread >= 0.0 && o.min_fit_spread <= 1.0))
+        throw InputError("anchored.min_fit_spread must be in [0, 1]");
     if (static_cast<int>(source_triangle_labels.size()) != source.triangle_count())
         throw InputError("anchored labels need one label per source triangle");
     const int nt = ts.node_count(), ns = ss.node_count();
@@ -186,7 +220,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
     int stamp = 0;
     std::vector<LocalMotion> motion;
     std::vector<int> anchor;
-    node_motions(ss, ts, all, match_of, o, mark, stamp, motion, anchor);
+    const int widened = node_motions(ss, ts, all, match_of, o, mark, stamp, motion, anchor);
     // Source vertices on a labelled triangle. Only those of nodes with a counterpart are
     // candidates: a source part the target lacks (a tail) has none, and the target must not get it.
     const std::vector<char> labelled_vertex = labelled_vertices(source, source_triangle_labels);
@@ -278,6 +312,7 @@ AnchoredLabels anchored_labels(const Mesh& source, const MeshTopology& stopo,
     if (area_sum > 0.0 && radius > 0.0) result.residual = distance_sum / area_sum / radius;
     report.set_counter("anchored.carried", carried);
     report.set_counter("anchored.extrapolated", extrapolated);
+    report.set_counter("anchored.widened_fits", widened);
     return result;
 }
 

@@ -28,9 +28,14 @@ struct AnchoredOptions {
     double prior_weight = 0.5;   //!< weight of the rotation fitted to all matched nodes in every local fit (keeps the twist of straight limbs, which their nodes do not fix)
     double max_scale = 2.0;      //!< the radius ratio of two matched nodes is clamped to [1 / this, this]
     int smoothing_rounds = 0;    //!< majority-filter passes over triangle neighbours of the anchored labels (0 = none)
+    //! when the matched nodes within fit_hops lie nearly on a line (their second principal
+    //! spread below this x the first, so the twist about that line is free), the fit takes the
+    //! nodes of twice, four times, ... the hops until they do not (0 = never; at most the skeleton)
+    double min_fit_spread = 0.0;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(AnchoredOptions, fit_hops, search_hops,
-                                                prior_weight, max_scale, smoothing_rounds)
+                                                prior_weight, max_scale, smoothing_rounds,
+                                                min_fit_spread)
 
 struct AnchoredLabels {
     std::vector<int> triangle_labels;  //!< per target triangle; -1 where no matched node reaches
