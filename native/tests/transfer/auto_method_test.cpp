@@ -786,6 +786,13 @@ TEST(SkeletonSecondOpinion, RealizationsVoteWithWeightsThatFallWithHowFarBehindT
     // temperature 0: only the kept one; no kept one: no voter
     EXPECT_EQ(realization_voters(scores, 0, {1.0, 0.0, 0.0}, 0.0).size(), 1u);
     EXPECT_TRUE(realization_voters(scores, -1, {1.0, 0.0, 0.0}, 0.1).empty());
+    // vote_min_agreement: the one that agrees with the kept on 0.3 of the area does not vote,
+    // the one at 0.6 does; 0 (the default) keeps both
+    const std::vector<double> agreement = {1.0, 0.3, 0.6, 0.0, 0.9};
+    const std::vector<Voter> gated = realization_voters(scores, 0, {1.0, 0.0, 0.0}, 0.1, agreement, 0.5);
+    ASSERT_EQ(gated.size(), 2u);
+    EXPECT_EQ(gated[1].realization, 2);
+    EXPECT_EQ(realization_voters(scores, 0, {1.0, 0.0, 0.0}, 0.1, agreement, 0.0).size(), 3u);
     // The vote per triangle: two that agree outweigh the kept one only together.
     const std::vector<int> kept = {0, 0, 1, 2, -1}, a = {1, 0, 2, 2, 3}, b = {1, 0, 2, 1, 3};
     EXPECT_EQ(vote_labels({&kept, &a, &b}, {1.0, 0.6, 0.6}), (std::vector<int>{1, 0, 2, 2, 3}));

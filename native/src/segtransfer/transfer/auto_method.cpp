@@ -59,7 +59,9 @@ int choose_realization(const std::vector<RealizationScore>& scores,
 }
 
 std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
-                                      const RealizationWeights& weights, double temperature) {
+                                      const RealizationWeights& weights, double temperature,
+                                      const std::vector<double>& agreement_with_kept,
+                                      double min_agreement) {
     std::vector<Voter> voters;
     if (kept < 0 || kept >= static_cast<int>(scores.size())) return voters;
     voters.push_back({kept, 1.0});
@@ -67,6 +69,7 @@ std::vector<Voter> realization_voters(const std::vector<RealizationScore>& score
     const double base = realization_objective(scores[kept], weights);
     for (size_t i = 0; i < scores.size(); ++i) {
         if (static_cast<int>(i) == kept || !scores[i].ok) continue;
+        if (i < agreement_with_kept.size() && agreement_with_kept[i] < min_agreement) continue;
         const double d = realization_objective(scores[i], weights) - base;
         const double w = std::exp(-std::max(0.0, d) / temperature);
         if (w >= 1e-3) voters.push_back({static_cast<int>(i), w});

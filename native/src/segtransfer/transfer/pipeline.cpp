@@ -503,7 +503,11 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         records.push_back({runs[i].pairing.name, errors[i], scores[i], correspondences[i]});
     }
     report.data()["skeleton_second_opinion"] = second_opinion_record(records, k, pairwise, report);
-    const std::vector<Voter> voters = realization_voters(scores, k, weighed, so.vote_temperature);
+    std::vector<double> agreement_with_kept(n, 0.0);
+    for (size_t i = 0; i < n; ++i)
+        if (pairwise[k][i].is_number()) agreement_with_kept[i] = pairwise[k][i].get<double>();
+    const std::vector<Voter> voters = realization_voters(scores, k, weighed, so.vote_temperature,
+                                                         agreement_with_kept, so.vote_min_agreement);
     std::vector<int> voted;
     double voters_matched = -1.0;
     if (voters.size() > 1) {
@@ -708,6 +712,9 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                 "skeleton_transfer.foreign_weight");
     require_finite_non_negative(options.skeleton_transfer.vote_temperature,
                                 "skeleton_transfer.vote_temperature");
+    if (!(options.skeleton_transfer.vote_min_agreement >= 0.0 &&
+          options.skeleton_transfer.vote_min_agreement <= 1.0))
+        throw InputError("option 'skeleton_transfer.vote_min_agreement' must be in 0..1");
     require_finite_non_negative(options.auto_method.foreign_border_gain, "auto.foreign_border_gain");
     require_finite_non_negative(options.auto_method.max_foreign_border, "auto.max_foreign_border");
     if (!(options.auto_method.foreign_border_min_share >= 0.0 &&

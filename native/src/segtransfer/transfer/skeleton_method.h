@@ -43,6 +43,7 @@ struct SkeletonTransferOptions {
     double foreign_weight = 0.0;     //!< with second_opinion, plus this x the realization's share of border length between parts that do not touch on the source (foreign_border_share, layout.h; auto.foreign_border_min_share says which touch) in what the choice minimises and the vote weighs: a realization that puts a hand beside a thigh; 0: not measured
     double residual_weight = 0.0;    //!< with second_opinion, plus this x the realization's anchored residual (how far its carried target lands from the source's surface, anchored.h; in units of the source's RMS radius) in what the choice minimises and the vote weighs: a correspondence that pairs a wing with the fuselage carries the wing's surface off the source; 0: not counted (docs/stages/transfer.md, "Residual")
     double vote_temperature = 0.15;  //!< with second_opinion, every realization votes on each target triangle's part with weight exp(-d / this), d = how much more its chosen-by value (above) is than the kept one's (the kept one: weight 1, and it wins ties), so realizations that measure about as well as the kept one correct its stray triangles and those far behind hardly count (docs/stages/transfer.md, "Vote"); 0: the kept realization's labels as they are
+    double vote_min_agreement = 0.0; //!< with the vote, a realization whose labels agree with the kept one's on less than this share of the area does not vote: it reads the target another way rather than correcting the kept one's stray triangles (docs/stages/transfer.md, "Vote"); 0: every realization within the temperature votes
     bool repair_pieces = false;      //!< with second_opinion, each realization's parts are repaired where their pieces differ from the source's: a piece (of one part and one target skeleton link) given to a part with fewer pieces than on the source (three handles and one jaw where the source has two of each), or two pieces exchanging their parts, when that lowers the judged distance (areas + thickness_weight x thicknesses) by pieces.min_gain (piece_counts.h); off: it lifts Plier but costs Hand, Human, Chair and Cup (docs/stages/transfer.md, "Piece repair")
     PieceRepairOptions pieces;       //!< the piece repair's options
     int smoothing_rounds = 3;        //!< majority-filter passes over triangle neighbours of the node-owner labels (0 = none)
@@ -65,6 +66,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(SkeletonTransferOptions, second_
                                                 cross_realizations, thickness_weight,
                                                 matched_weight, consensus_weight, layout_weight,
                                                 foreign_weight, residual_weight, vote_temperature,
+                                                vote_min_agreement,
                                                 repair_pieces, pieces, smoothing_rounds,
                                                 refine_boundaries, use_snakes, volumetric_ratio,
                                                 max_border_shift, anchored_labels, anchored,
