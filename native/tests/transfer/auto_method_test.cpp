@@ -788,7 +788,7 @@ TEST(SkeletonSecondOpinion, RealizationsVoteWithWeightsThatFallWithHowFarBehindT
     EXPECT_TRUE(realization_voters(scores, -1, {1.0, 0.0, 0.0}, 0.1).empty());
     // vote_min_agreement: the one that agrees with the kept on 0.3 of the area does not vote,
     // the one at 0.6 does; 0 (the default) keeps both
-    const std::vector<double> agreement = {1.0, 0.3, 0.6, 0.0, 0.9};
+    const std::vector<std::vector<nlohmann::json>> agreement = {{1.0, 0.3, 0.6, nullptr, 0.9}};
     const std::vector<Voter> gated = realization_voters(scores, 0, {1.0, 0.0, 0.0}, 0.1, agreement, 0.5);
     ASSERT_EQ(gated.size(), 2u);
     EXPECT_EQ(gated[1].realization, 2);

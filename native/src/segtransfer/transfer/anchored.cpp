@@ -153,16 +153,17 @@ int node_motions(const Skeleton& ss, const Skeleton& ts, const std::vector<std::
     int widened = 0;
     for (const auto& [s, j] : all) {
         std::vector<std::array<int, 2>> near;
+        // Widen while the fit's nodes lie nearly on a line (their twist is free) and the last
+        // widening reached more nodes.
+        size_t reached = 0;
         for (int hops = o.fit_hops;; hops *= 2) {
-            near.clear();
             const std::vector<int> within = nodes_within(ts, j, hops, mark, stamp++);
+            if (hops > o.fit_hops && within.size() == reached) break;  // the component is exhausted
+            reached = within.size();
+            near.clear();
             for (int k : within)
                 if (match_of(k) >= 0) near.push_back({match_of(k), k});
-            // Widen while the fit's nodes lie nearly on a line (their twist is free) and a
-            // wider neighbourhood could hold more nodes.
-            if (!(o.min_fit_spread > 0.0) || hops <= 0 || hops >= ts.node_count() ||
-                static_cast<int>(within.size()) >= ts.node_count() ||
-                second_spread_ratio(ts, near) >= o.min_fit_spread)
+            if (!(o.min_fit_spread > 0.0) || hops <= 0 || second_spread_ratio(ts, near) >= o.min_fit_spread)
                 break;
             if (hops == o.fit_hops) ++widened;
         }

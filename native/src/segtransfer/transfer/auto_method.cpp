@@ -58,9 +58,15 @@ int choose_realization(const std::vector<RealizationScore>& scores,
     return k;
 }
 
+// pairwise[i][j] as a share; 0 where it is missing (a realization that failed).
+double agreement(const std::vector<std::vector<nlohmann::json>>& pairwise, size_t i, size_t j) {
+    if (i >= pairwise.size() || j >= pairwise[i].size() || !pairwise[i][j].is_number()) return 0.0;
+    return pairwise[i][j].get<double>();
+}
+
 std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
                                       const RealizationWeights& weights, double temperature,
-                                      const std::vector<double>& agreement_with_kept,
+                                      const std::vector<std::vector<nlohmann::json>>& pairwise,
                                       double min_agreement) {
     std::vector<Voter> voters;
     if (kept < 0 || kept >= static_cast<int>(scores.size())) return voters;
@@ -69,7 +75,7 @@ std::vector<Voter> realization_voters(const std::vector<RealizationScore>& score
     const double base = realization_objective(scores[kept], weights);
     for (size_t i = 0; i < scores.size(); ++i) {
         if (static_cast<int>(i) == kept || !scores[i].ok) continue;
-        if (i < agreement_with_kept.size() && agreement_with_kept[i] < min_agreement) continue;
+        if (min_agreement > 0.0 && agreement(pairwise, kept, i) < min_agreement) continue;
         const double d = realization_objective(scores[i], weights) - base;
         const double w = std::exp(-std::max(0.0, d) / temperature);
         if (w >= 1e-3) voters.push_back({static_cast<int>(i), w});
@@ -113,7 +119,7 @@ std::vector<double> realization_consensus(const std::vector<std::vector<nlohmann
         double sum = 0.0;
         int count = 0;
         for (size_t j = 0; j < pairwise[i].size(); ++j)
-            if (j != i && pairwise[i][j].is_number()) sum += pairwise[i][j].get<double>(), ++count;
+            if (j != i && pairwise[i][j].is_number()) sum += agreement(pairwise, i, j), ++count;
         if (count > 0) out[i] = sum / count;
     }
     return out;

@@ -118,11 +118,12 @@ struct Voter {
 //! The realizations that vote: the kept one (`kept`, weight 1, first) and every other that ran,
 //! with weight exp(-d / temperature), d >= 0 by how much its objective (realization_objective)
 //! exceeds the kept one's, where that weight is at least 0.001; only the kept one when
-//! temperature <= 0. With `agreement_with_kept` (one share per realization), a realization whose
-//! labels agree with the kept one's on less than `min_agreement` of the area does not vote.
+//! temperature <= 0. With `min_agreement` > 0, a realization whose labels agree with the kept
+//! one's on less than that share of the area (`pairwise`, as for realization_consensus; a
+//! missing entry counts as 0) does not vote.
 std::vector<Voter> realization_voters(const std::vector<RealizationScore>& scores, int kept,
                                       const RealizationWeights& weights, double temperature,
-                                      const std::vector<double>& agreement_with_kept = {},
+                                      const std::vector<std::vector<nlohmann::json>>& pairwise = {},
                                       double min_agreement = 0.0);
 
 //! Per triangle, the label of the largest summed weight over `labelings` (-1, unlabelled,

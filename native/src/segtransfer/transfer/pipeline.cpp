@@ -224,6 +224,11 @@ void require_finite_non_negative(double value, const std::string& name) {
                          std::to_string(value));
 }
 
+// An option that must be a share in [0, 1]: InputError naming it otherwise.
+void require_share(double value, const std::string& name) {
+    if (!(value >= 0.0 && value <= 1.0)) throw InputError("option '" + name + "' must be in 0..1");
+}
+
 // A part for a report: its name, or its number when the labels have no names.
 nlohmann::json part_name(const Labels& labels, int v) {
     if (v >= 0 && v < static_cast<int>(labels.names.size())) return labels.names[v];
@@ -503,11 +508,8 @@ PreparedSource::Impl::SkeletonRun PreparedSource::Impl::skeleton(const Mesh& tar
         records.push_back({runs[i].pairing.name, errors[i], scores[i], correspondences[i]});
     }
     report.data()["skeleton_second_opinion"] = second_opinion_record(records, k, pairwise, report);
-    std::vector<double> agreement_with_kept(n, 0.0);
-    for (size_t i = 0; i < n; ++i)
-        if (pairwise[k][i].is_number()) agreement_with_kept[i] = pairwise[k][i].get<double>();
     const std::vector<Voter> voters = realization_voters(scores, k, weighed, so.vote_temperature,
-                                                         agreement_with_kept, so.vote_min_agreement);
+                                                         pairwise, so.vote_min_agreement);
     std::vector<int> voted;
     double voters_matched = -1.0;
     if (voters.size() > 1) {
@@ -712,14 +714,10 @@ PreparedSource::PreparedSource(const Mesh& source, const Labels& labels,
                                 "skeleton_transfer.foreign_weight");
     require_finite_non_negative(options.skeleton_transfer.vote_temperature,
                                 "skeleton_transfer.vote_temperature");
-    if (!(options.skeleton_transfer.vote_min_agreement >= 0.0 &&
-          options.skeleton_transfer.vote_min_agreement <= 1.0))
-        throw InputError("option 'skeleton_transfer.vote_min_agreement' must be in 0..1");
+    require_share(options.skeleton_transfer.vote_min_agreement, "skeleton_transfer.vote_min_agreement");
     require_finite_non_negative(options.auto_method.foreign_border_gain, "auto.foreign_border_gain");
     require_finite_non_negative(options.auto_method.max_foreign_border, "auto.max_foreign_border");
-    if (!(options.auto_method.foreign_border_min_share >= 0.0 &&
-          options.auto_method.foreign_border_min_share <= 1.0))
-        throw InputError("option 'auto.foreign_border_min_share' must be in 0..1");
+    require_share(options.auto_method.foreign_border_min_share, "auto.foreign_border_min_share");
     validate_labels(source, labels);
     const auto tri_labels = triangle_labels_from_polygons(source, labels.ids);
     if (std::none_of(tri_labels.begin(), tri_labels.end(), [](int v) { return v >= 0; }))
